@@ -1,0 +1,151 @@
+"""Structure of the Remus 100 model: M, tau_act and n recombine to xdot; Euler and quaternion agree; bad input."""
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from vrpguide import kinematics, remus100
+
+
+def _random_state(rng):
+    nu = np.concatenate([rng.uniform(-0.5, 2.8, 1), rng.uniform(-0.6, 0.6, 2), rng.uniform(-0.4, 0.4, 3)])
+    eta = np.concatenate([rng.uniform(-500, 500, 2), rng.uniform(0, 150, 1)])
+    angles = np.array([rng.uniform(-0.6, 0.6), rng.uniform(-1.2, 1.2), rng.uniform(-np.pi, np.pi)])
+    return nu, eta, angles
+
+
+def _random_input(rng):
+    return np.array([rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-1700, 1700)])
+
+
+def test_mass_matrix_is_symmetric_positive_definite():
+    m = np.array(remus100.mass_matrix())
+    np.testing.assert_allclose(m, m.T, atol=0)
+    assert np.all(np.linalg.eigvalsh(m) > 0)
+    np.testing.assert_allclose(np.array(remus100.mass_matrix_inverse()) @ m, np.eye(6), atol=1e-13)
+
+
+def test_mass_is_documented_value():
+    assert remus100.DEFAULT_PARAMETERS.mass == pytest.approx(31.9, abs=0.05)  # "m = 31.9 kg" (remus100.m)
+    assert remus100.DEFAULT_PARAMETERS.gravity == pytest.approx(9.8217848645790813, rel=1e-15)
+
+
+def test_mass_matrix_actuator_map_and_n_recombine_to_xdot(rng):
+    """M nu_dot = tau_act(ui, nu) - n(nu, eta) at zero current (eq. 12)."""
+    xdot = remus100.xdot_function("euler")
+    tau = remus100.actuator_forces_function()
+    n = remus100.n_function("euler")
+    m = np.array(remus100.mass_matrix())
+    for _ in range(50):
+        nu, position, angles = _random_state(rng)
+        ui = _random_input(rng)
+        eta = np.concatenate([position, angles])
+        nu_dot = np.array(xdot(np.concatenate([nu, eta]), ui, [0, 0, 0])[0]).ravel()[:6]
+        rhs = np.array(tau(ui, nu)).ravel() - np.array(n(nu, eta)).ravel()
+        np.testing.assert_allclose(m @ nu_dot, rhs, rtol=1e-12, atol=1e-10)
+
+
+def test_euler_and_quaternion_models_agree(rng):
+    f_euler = remus100.xdot_function("euler")
+    f_quat = remus100.xdot_function("quaternion")
+    for _ in range(50):
+        nu, position, angles = _random_state(rng)
+        ui, current = _random_input(rng), [rng.uniform(0, 1), rng.uniform(-np.pi, np.pi), rng.uniform(-0.2, 0.2)]
+        q = np.array(kinematics.euler_to_quaternion(*angles)).ravel()
+        de, ue = f_euler(np.concatenate([nu, position, angles]), ui, current)
+        dq, uq = f_quat(np.concatenate([nu, position, q]), ui, current)
+        de, dq = np.array(de).ravel(), np.array(dq).ravel()
+        np.testing.assert_allclose(dq[:9], de[:9], rtol=1e-12, atol=1e-12)
+        # The quaternion rate is the derivative of the quaternion of the Euler angles.
+        dt = 1e-7
+        q_plus = np.array(kinematics.euler_to_quaternion(*(angles + de[9:] * dt))).ravel()
+        q_minus = np.array(kinematics.euler_to_quaternion(*(angles - de[9:] * dt))).ravel()
+        np.testing.assert_allclose(dq[9:], (q_plus - q_minus) / (2 * dt), atol=1e-6)
+        assert float(ue) == pytest.approx(float(uq), rel=1e-15)
+
+
+def test_current_rate_term_by_finite_difference(rng):
+    """The current's BODY derivative [r v_c, -r u_c] is d/dt nu_c(psi(t)) with psi_dot = r."""
+    psi = ca.SX.sym("psi")
+    current = ca.SX.sym("current", 3)
+    nu_c = ca.Function("nu_c", [psi, current], [remus100.current_velocity(current, psi)])
+    for _ in range(10):
+        p, r, c = rng.uniform(-np.pi, np.pi), rng.uniform(-0.4, 0.4), [rng.uniform(0, 1), rng.uniform(-3, 3), 0.1]
+        dt = 1e-6
+        numeric = (np.array(nu_c(p + r * dt, c)) - np.array(nu_c(p - r * dt, c))).ravel() / (2 * dt)
+        v = np.array(nu_c(p, c)).ravel()
+        np.testing.assert_allclose(numeric[:2], [r * v[1], -r * v[0]], atol=1e-8)
+
+
+def test_maximum_speed_at_full_rpm():
+    """MSS documents a maximum speed of 2.5 m/s at 1525 rpm in zero current: find u with u_dot = 0."""
+    f = remus100.xdot_function("euler")
+
+    def surge_acceleration(u):
+        return float(f([u] + [0] * 11, [0, 0, 1525], [0, 0, 0])[0][0])
+
+    low, high = 1.0, 4.0
+    assert surge_acceleration(low) > 0 > surge_acceleration(high)
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if surge_acceleration(mid) > 0 else (low, mid)
+    assert low == pytest.approx(2.5, abs=0.1)
+
+
+def test_saturation_of_inputs():
+    x = [1.5, 0.1, 0.05, 0, 0.1, 0.1, 0, 0, 10, 0, 0.1, 0]
+    f = remus100.xdot_function("euler")
+    limit = math.radians(20)
+    at_limit = np.array(f(x, [limit, -limit, 1525], [0, 0, 0])[0])
+    beyond = np.array(f(x, [0.6, -0.6, 1700], [0, 0, 0])[0])
+    np.testing.assert_array_equal(at_limit, beyond)
+
+
+def test_signs_of_control_surfaces():
+    """Positive rudder: positive yaw acceleration; positive stern plane: nose down (negative q_dot)."""
+    f = remus100.xdot_function("euler")
+    x = [2.0] + [0] * 11
+    base = np.array(f(x, [0, 0, 1300], [0, 0, 0])[0]).ravel()
+    rudder = np.array(f(x, [0.1, 0, 1300], [0, 0, 0])[0]).ravel()
+    stern = np.array(f(x, [0, 0.1, 1300], [0, 0, 0])[0]).ravel()
+    assert rudder[5] > base[5]
+    assert stern[4] < base[4]
+
+
+def test_zero_speed_is_finite():
+    xdot, speed = remus100.xdot([0.0] * 12, [0.3, -0.3, 0.0])
+    assert np.all(np.isfinite(xdot)) and speed == 0.0
+
+
+@pytest.mark.parametrize(
+    "x, ui, current, message",
+    [
+        ([0.0] * 5, [0, 0, 0], [0, 0, 0], "x must be a vector with 12 or 13 entries"),
+        ([[0.0] * 12], [0, 0, 0], [0, 0, 0], "x must be a vector"),
+        ([math.nan] + [0.0] * 11, [0, 0, 0], [0, 0, 0], r"x\[0\] \(u\) must be finite"),
+        ([0.0] * 12, [0, 0, math.inf], [0, 0, 0], r"ui\[2\] \(n\) must be finite"),
+        ([0.0] * 12, [0, 0], [0, 0, 0], "ui must be a vector with 3 entries"),
+        ([0.0] * 12, [0, 0, 0], [0, math.nan, 0], r"current\[1\] \(beta_c\) must be finite"),
+        ([0.0] * 12, [0, 0, 0], [-0.5, 0, 0], r"current\[0\] \(V_c\) must be a finite number >= 0.0"),
+        ([0.0] * 10 + [math.pi / 2, 0.0], [0, 0, 0], [0, 0, 0], r"x\[10\] \(theta\).*singular"),
+        ([0.0] * 10 + [-math.pi / 2 + 1e-8, 0.0], [0, 0, 0], [0, 0, 0], r"x\[10\] \(theta\)"),
+        ([0.0] * 9 + [1.0, 2e-3, 0.0, 0.0], [0, 0, 0], [0, 0, 0], r"x\[9:13\] must be a unit quaternion"),
+        ([0.0] * 9 + [math.nan, 0.0, 0.0, 0.0], [0, 0, 0], [0, 0, 0], r"x\[9\] \(eta_q\) must be finite"),
+    ],
+)
+def test_bad_input_is_rejected_with_a_message(x, ui, current, message):
+    with pytest.raises(ValueError, match=message):
+        remus100.xdot(x, ui, current)
+
+
+def test_quaternion_within_tolerance_is_accepted():
+    q = np.array([1.0 + 5e-7, 0.0, 0.0, 0.0])
+    xdot, _ = remus100.xdot([0.0] * 9 + list(q), [0, 0, 0])
+    assert xdot.shape == (13,)
+
+
+def test_unknown_attitude_is_rejected():
+    with pytest.raises(ValueError, match="attitude must be one of"):
+        remus100.xdot_function("rodrigues")
