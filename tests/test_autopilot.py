@@ -1,0 +1,86 @@
+"""The autopilot's discrete path state: waypoint switching (eq. 30), the rule for varpi, anti-windup."""
+
+import numpy as np
+import pytest
+
+from vrpguide import autopilot, closed_loop, parameters, path
+
+LAYOUT = parameters.ParameterLayout(4)
+SLICES = closed_loop.log_slices(autopilot.LOG)
+WAYPOINTS = path.WaypointPath([[0, 0, 0], [100, 0, 0], [150, 60, 20], [250, 60, 20]], 5.0)
+
+
+@pytest.fixture(scope="module")
+def pilot():
+    return autopilot.autopilot_function(LAYOUT)
+
+
+def _run(pilot, controller, measurement, settings=parameters.GuidanceSettings()):
+    ui, x_next, status, log = pilot(controller, measurement, settings.pack(WAYPOINTS, LAYOUT))
+    return np.array(ui).ravel(), np.array(x_next).ravel(), float(status), np.array(log).ravel()
+
+
+def _measurement(position, psi=0.0, surge=2.0):
+    return np.array([surge, 0, 0, 0, 0, 0, *position, 0.0, 0.0, psi])
+
+
+def test_particle_advances_and_no_switch_outside_the_sphere(pilot):
+    settings = parameters.GuidanceSettings(particle_speed=1.7, step=0.1)
+    _, x_next, status, _ = _run(pilot, [50.0, 0, 0, 0, 0], _measurement([48.0, 1.0, 0.0]), settings)
+    assert x_next[0] == pytest.approx(50.0 + 0.17) and x_next[4] == 0 and status == 0
+
+
+def test_switch_places_the_particle_at_the_projection_of_the_vrp(pilot):
+    settings = parameters.GuidanceSettings(k_i=(0.01, 0.01, 0.01))
+    vrp_x = settings.vrp[0]
+    measurement = _measurement([100.0 - vrp_x - 2.0, 1.5, -0.5])  # VRP at (98, 1.5, -0.5): inside R = 5
+    integral = np.array([0.3, -0.2, 0.1])
+    _, x_next, status, log = _run(pilot, [97.0, *integral, 0], measurement, settings)
+    assert x_next[4] == 1 and status == 0
+    assert -5.0 <= x_next[0] <= 5.0
+    _, _, _, log_after = _run(pilot, x_next, measurement, settings)
+    errors = log_after[SLICES["errors"]]
+    assert errors[0] == pytest.approx(0.0, abs=1e-12)  # along-track error zero just after the switch
+    assert np.linalg.norm(errors) <= 5.0
+    # The integral keeps its NED meaning: R_new z_new = R_old z_old (norm preserved).
+    r_old = np.array(path.path_frame(*WAYPOINTS.segment_angles(0)))
+    r_new = np.array(path.path_frame(*WAYPOINTS.segment_angles(1)))
+    frozen = log[SLICES["saturated"]][list(autopilot.INTEGRAL_ACTUATOR)]
+    integral_next = integral + settings.step * log[SLICES["errors"]] * (1 - frozen)
+    np.testing.assert_allclose(r_new @ x_next[1:4], r_old @ integral_next, atol=1e-12)
+
+
+def test_last_waypoint_completes_the_path(pilot):
+    measurement = _measurement([250.0 - 1.5 - 1.0, 60.5, 20.0])
+    _, x_next, status, _ = _run(pilot, [99.0, 0, 0, 0, 2], measurement)
+    assert status == 1 and x_next[4] == 2
+
+
+def test_particle_runs_past_the_segment_end(pilot):
+    """Outside the sphere the particle continues along the segment's extension."""
+    measurement = _measurement([80.0, 20.0, 0.0])
+    _, _, status, log = _run(pilot, [120.0, 0, 0, 0, 0], measurement)
+    np.testing.assert_allclose(log[SLICES["particle_position"]], [120.0, 0, 0], atol=1e-12)
+    assert status == 0
+
+
+def test_integration_stops_while_the_actuator_saturates(pilot):
+    """A large cross-track error saturates the rudder: y_e stops integrating, x_e and z_e go on."""
+    settings = parameters.GuidanceSettings(k_i=(0.01, 0.01, 0.01), step=0.1)
+    measurement = _measurement([50.0, 40.0, 0.3])
+    _, x_next, _, log = _run(pilot, [50.0, 0.0, 0.0, 0.0, 0], measurement, settings)
+    saturated = log[SLICES["saturated"]]
+    assert saturated[0] == 1 and saturated[1] == 0
+    errors = log[SLICES["errors"]]
+    assert x_next[2] == 0.0
+    assert x_next[3] == pytest.approx(0.1 * errors[2])
+
+
+def test_integral_is_clamped(pilot):
+    settings = parameters.GuidanceSettings(k_i=(0.01, 0.01, 0.01), integral_limit=(0.5, 0.5, 0.5), step=0.1)
+    measurement = _measurement([50.0 - 1.5, 0.0, 0.3])
+    _, x_next, _, log = _run(pilot, [50.0, 0.0, 0.0, 0.49, 0], measurement, settings)
+    assert not log[SLICES["saturated"]].any()
+    assert x_next[3] == 0.5
+    _, x_next, _, _ = _run(pilot, [50.0, 0.0, 0.0, -0.55, 0], measurement, settings)
+    assert x_next[3] == -0.5

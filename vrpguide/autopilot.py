@@ -1,0 +1,144 @@
+"""The on-board part: one sampling period of the VRP autopilot (guidance, inner loop, allocation, path state).
+
+Discrete-time controller ``(x_ctrl, y, p) -> (ui, x_ctrl_next, status, log)``:
+
+* ``x_ctrl = [varpi, z_int (3), segment]`` (m, m s, -): the particle's
+  arclength on the active segment, the integral state, the active segment
+  ``k`` (from waypoint ``k`` to ``k + 1``, an integer held as a float).
+* ``y`` the measured vehicle state ``[nu; eta]`` (12, Euler angles).
+* ``p`` the parameter vector of :mod:`vrpguide.parameters`.
+
+Per period, from the measurement at its start: the guidance law (eqs. 11,
+14-15, 27-29) on the active segment, ``nu_c_dot`` by forward-mode AD, the
+inner loop (eq. 13) and the allocation; then the discrete state update:
+``varpi += h varpi_dot``, ``z_int += h eps`` with anti-windup, the switch test
+(eq. 30) and the switching rule of :mod:`vrpguide.path`.
+
+Anti-windup (conditional integration plus a bound): an axis of ``z_int``
+stops integrating while the actuator that mainly acts on it is saturated
+(along-track: propeller; cross-track: rudder; vertical-track: stern plane),
+and each axis is clamped to ``+-integral_limit``.  ``nu_c_dot`` uses the
+nominal ``z_int_dot = eps``; the saturation flags come from the allocation,
+which depends on ``nu_c_dot``, so using them there would be an algebraic loop.
+
+Status output: 0 running, 1 the VRP entered the sphere of acceptance of the
+last waypoint (path complete).
+"""
+
+import casadi as ca
+
+from vrpguide import control, guidance, parameters, path, remus100
+
+CONTROLLER_STATE = ("varpi", "z_int_x", "z_int_y", "z_int_z", "segment")
+LOG = (
+    ("errors", 3),  # measured eps = [x_e, y_e, z_e] (m)
+    ("velocity_command", 6),  # nu_c (BODY)
+    ("velocity_command_rate", 6),  # nu_c_dot (BODY)
+    ("force_command", 3),  # [X, M, N] of eq. 13 (N, N m, N m)
+    ("saturated", 3),  # allocation flags [delta_r, delta_s, n]
+    ("vrp_position", 3),  # measured VRP (NED, m)
+    ("particle_position", 3),  # p_p (NED, m)
+    ("path_angles", 2),  # [chi_p, nu_p] (rad)
+    ("desired_speed", 1),  # u_d (m/s)
+)
+INTEGRAL_ACTUATOR = (2, 0, 1)  # x_e <-> propeller, y_e <-> rudder, z_e <-> stern plane (indices into ui)
+
+
+def segment_geometry(segment, values, layout):
+    """``(start, end, after)`` waypoints of the active segment and of the next one (NED).
+
+    ``after`` continues the path past ``end``; when ``end`` is the last
+    waypoint it is the extension of the active segment (so the next-segment
+    quantities stay finite and unused).
+    """
+    count = values["waypoint_count"]
+    table = values["waypoints"]
+    n = layout.max_waypoints
+    start = path.select(table, segment, n)
+    end = path.select(table, segment + 1, n)
+    after = ca.if_else(segment + 2 < count, path.select(table, segment + 2, n), 2 * end - start)
+    return start, end, after
+
+
+def autopilot_function(
+    layout=parameters.ParameterLayout(),
+    handy_method="exact",
+    allocation="exact",
+    model=remus100.DEFAULT_PARAMETERS,
+    name="vrpguide_autopilot",
+):
+    """``casadi.Function`` ``name(x, y, p) -> (ui, x_next, status, log)`` of one sampling period.
+
+    ``handy_method``: see :func:`vrpguide.handy.handy_matrix`; ``allocation``:
+    ``"exact"`` (:func:`vrpguide.control.allocate`) or ``"paper"``.
+    """
+    attitude = remus100.EULER
+    x = ca.SX.sym("x", len(CONTROLLER_STATE))
+    y = ca.SX.sym("y", 12)
+    p = layout.symbol()
+    values = layout.split(p)
+    varpi, integral, segment = x[0], x[1:4], x[4]
+    nu, pose = y[0:6], y[6:12]
+    step = values["step"]
+
+    start, end, after = segment_geometry(segment, values, layout)
+    law = guidance.guidance_law(
+        pose,
+        varpi,
+        integral,
+        path.segment_position(start, end),
+        values["vrp"],
+        values["k_p"],
+        values["k_i"],
+        values["particle_speed"],
+        values["tracking_gain"],
+        attitude,
+        handy_method,
+    )
+    variables = ca.vertcat(pose, varpi, integral)
+    rates = ca.vertcat(remus100.pose_rate(pose, nu, attitude), law.varpi_rate, law.errors)
+    velocity_rate = control.commanded_velocity_rate(law.velocity, variables, rates)
+    force = control.feedback_linearizing_force(
+        nu, law.velocity, velocity_rate, pose, values["inner_gains"], attitude, model
+    )
+    applied = [force[k] for k in control.APPLIED_DOFS]
+    allocated = control.ALLOCATIONS[allocation](*applied, nu, model)
+
+    # Discrete update of the path state (once per period).
+    frozen = ca.vertcat(*[allocated.saturated[k] for k in INTEGRAL_ACTUATOR])
+    limit = values["integral_limit"]
+    integral_next = ca.fmin(ca.fmax(integral + step * law.errors * (1 - frozen), -limit), limit)
+    varpi_next = varpi + step * law.varpi_rate
+    offset = law.vrp_position - end
+    inside = ca.dot(offset, offset) <= values["acceptance_radius"] ** 2
+    last = segment + 2 >= values["waypoint_count"]
+    switch = ca.logic_and(inside, ca.logic_not(last))
+    next_point = path.path_point(path.segment_position(end, after), varpi)
+    next_varpi = ca.dot(next_point.tangent, offset)
+    rotated = next_point.rotation.T @ (law.point.rotation @ integral_next)
+    x_next = ca.vertcat(
+        ca.if_else(switch, next_varpi, varpi_next),
+        ca.if_else(switch, rotated, integral_next),
+        segment + switch,
+    )
+    status = ca.if_else(ca.logic_and(inside, last), 1, 0)
+    log = ca.vertcat(
+        law.errors,
+        law.velocity,
+        velocity_rate,
+        ca.vertcat(*applied),
+        allocated.saturated,
+        law.vrp_position,
+        law.point.position,
+        law.point.azimuth,
+        law.point.elevation,
+        law.desired_speed,
+    )
+    return ca.Function(
+        name,
+        [x, y, p],
+        [allocated.commands, x_next, status, log],
+        ["x", "y", "p"],
+        ["ui", "x_next", "status", "log"],
+        {"cse": True},
+    )

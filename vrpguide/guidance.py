@@ -1,0 +1,114 @@
+"""The VRP kinematic guidance law (paper Section IV, eqs. 14-15, 27-28).
+
+``nu_c = H T_E^-1 J(eta)^-1 lambda`` with ``lambda = [lambda_1; 0]`` and the PI
+virtual control with feed-forward ``lambda_1 = R_p (v_d - K_p eps - K_i z_int)``,
+``v_d = [u_d, 0, 0]`` (path frame).  Because the rotational part of
+``lambda`` is zero only ``J_1^T lambda_1`` is needed, so the same law serves
+Euler-angle and unit-quaternion attitude (``J`` of a quaternion is 7x6 and has
+no inverse, but ``J^-1 lambda = [R^T lambda_1; 0]`` is all that is used).
+
+Path following: ``u_p = u_d`` (eq. 27).  Path tracking: ``u_d = u_p - k_x x_e``
+(eq. 28).  Both are ``u_d = u_p - k_x x_e``; ``k_x = 0`` is path following.
+"""
+
+import dataclasses
+
+import casadi as ca
+
+from vrpguide import handy, kinematics, path, remus100
+
+
+def _gain_matrix(gain):
+    """A 3x3 gain from a 3-vector (diagonal) or a 3x3 matrix."""
+    gain = ca.SX(gain) if not isinstance(gain, ca.SX) else gain
+    return ca.diag(gain) if gain.shape == (3, 1) else gain
+
+
+def desired_surge_speed(particle_speed, tracking_gain, along_track):
+    """``u_d = u_p - k_x x_e`` (eq. 28; ``k_x = 0`` gives path following, eq. 27), m/s."""
+    return particle_speed - tracking_gain * along_track
+
+
+def virtual_control(errors, integral, path_rotation, desired_speed, k_p, k_i):
+    """``lambda_1 = R_p (v_d - K_p eps - K_i z_int)`` (eq. 15b), the desired NED velocity of the VRP (m/s).
+
+    ``k_p``, ``k_i``: 3-vectors (diagonal gains) or 3x3 matrices (1/s, 1/s^2).
+    """
+    v_d = ca.vertcat(desired_speed, 0, 0)
+    return path_rotation @ (v_d - _gain_matrix(k_p) @ errors - _gain_matrix(k_i) @ integral)
+
+
+def commanded_velocity(rotation, lambda1, vrp, handy_matrix):
+    """``nu_c = H T_E^-1 J^-1 [lambda_1; 0]`` (eq. 14), BODY velocity command (6).
+
+    ``J^-1 [lambda_1; 0] = [R^T lambda_1; 0]`` for either attitude kind.
+    """
+    j_inverse_lambda = ca.vertcat(rotation.T @ lambda1, ca.SX.zeros(3))
+    return handy_matrix @ (kinematics.vrp_transform_inverse(vrp) @ j_inverse_lambda)
+
+
+@dataclasses.dataclass(frozen=True)
+class Guidance:
+    """Everything the guidance law computes at one instant (CasADi expressions, SI units).
+
+    ``vrp_position`` p (NED), ``point`` the path geometry at the particle,
+    ``errors`` eps = [x_e, y_e, z_e] (path frame), ``desired_speed`` u_d,
+    ``lambda1`` (NED), ``velocity`` nu_c (BODY), ``varpi_rate`` (eq. 29).
+    """
+
+    vrp_position: ca.SX
+    point: path.PathPoint
+    errors: ca.SX
+    desired_speed: ca.SX
+    lambda1: ca.SX
+    velocity: ca.SX
+    varpi_rate: ca.SX
+
+
+def guidance_law(
+    pose,
+    varpi,
+    integral,
+    position_of,
+    vrp,
+    k_p,
+    k_i,
+    particle_speed,
+    tracking_gain,
+    attitude=remus100.EULER,
+    handy_method="exact",
+):
+    """The guidance law at the body pose ``pose`` (6 Euler or 7 quaternion, NED).
+
+    Parameters
+    ----------
+    pose : ``[x, y, z, phi, theta, psi]`` or ``[x, y, z, eta_q, eps1, eps2, eps3]``.
+    varpi : the path parameter (symbolic primitive, for the path's derivatives).
+    integral : ``z_int`` (3, m s).
+    position_of : ``varpi -> p_p(varpi)`` (see :mod:`vrpguide.path`).
+    vrp : ``E`` (3, m, BODY).
+    k_p, k_i : gains of eq. (15b).
+    particle_speed : ``u_p`` (m/s).
+    tracking_gain : ``k_x`` (1/s) of eq. (28); 0 for path following.
+    handy_method : see :func:`vrpguide.handy.handy_matrix`.
+
+    Returns
+    -------
+    Guidance
+    """
+    rotation = remus100.rotation_of(pose, attitude)
+    position = kinematics.vrp_position(pose[0:3], rotation, vrp)
+    point = path.path_point(position_of, varpi)
+    errors = path.track_errors(position, point.position, point.rotation)
+    desired = desired_surge_speed(particle_speed, tracking_gain, path.along_track_error(errors))
+    lambda1 = virtual_control(errors, integral, point.rotation, desired, k_p, k_i)
+    h = handy.handy_matrix(vrp, method=handy_method)
+    return Guidance(
+        vrp_position=position,
+        point=point,
+        errors=errors,
+        desired_speed=desired,
+        lambda1=lambda1,
+        velocity=commanded_velocity(rotation, lambda1, vrp, h),
+        varpi_rate=path.particle_rate(particle_speed, point.tangent),
+    )

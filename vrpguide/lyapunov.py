@@ -1,0 +1,38 @@
+"""The Lyapunov function candidate and its derivatives (paper Section V, eqs. 20-28).
+
+``V = 1/2 eps^T eps + 1/2 z_int^T K_i z_int`` (eq. 20).  Along the kinematic
+closed loop (``nu = nu_c``, so ``p_dot = lambda_1`` by eq. 19) the paper
+derives ``V_dot = -eps^T K_p eps + (u_d - u_p) x_e`` (eq. 26), which with the
+path-tracking law ``u_d = u_p - k_x x_e`` (eq. 28) is ``-eps^T K_p eps -
+k_x x_e^2``.  Eq. (23) uses ``z_int^T K_i eps = eps^T K_i z_int``, which needs a
+symmetric ``K_i``.  With ``K_i > 0`` this ``V_dot`` is only negative
+semi-definite in ``[eps; z_int]``: the paper shows global convergence
+(Barbalat), not the global exponential stability its abstract claims.
+
+Besides the formula, :func:`lyapunov_rate_along` differentiates ``V`` exactly
+along any motion (forward-mode AD), so that ``vrpguide verify`` and the
+simulator can compare the formula with ``V_dot`` along ``nu = nu_c`` and along
+the actual closed loop.
+"""
+
+import casadi as ca
+
+from vrpguide import guidance
+
+
+def lyapunov_function(errors, integral, k_i):
+    """``V = 1/2 eps^T eps + 1/2 z_int^T K_i z_int`` (eq. 20), m^2."""
+    return 0.5 * ca.dot(errors, errors) + 0.5 * ca.dot(integral, guidance._gain_matrix(k_i) @ integral)
+
+
+def lyapunov_rate_formula(errors, k_p, desired_speed, particle_speed):
+    """``V_dot = -eps^T K_p eps + (u_d - u_p) x_e`` (eq. 26), m^2/s.
+
+    With ``u_d = u_p - k_x x_e`` (eq. 28) this is ``-eps^T K_p eps - k_x x_e^2``.
+    """
+    return -ca.dot(errors, guidance._gain_matrix(k_p) @ errors) + (desired_speed - particle_speed) * errors[0]
+
+
+def lyapunov_rate_along(value, variables, rates):
+    """``d/dt V`` along ``variables_dot = rates`` (forward-mode AD; ``variables`` symbolic primitives)."""
+    return ca.jtimes(value, variables, rates)

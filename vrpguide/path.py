@@ -1,0 +1,249 @@
+"""Paths, the path frame and the track errors (paper Section III, eqs. 7-11, 22, 25, 29, 30).
+
+A path ``p_p(varpi)`` (NED, m) is any regular curve given as a CasADi
+expression of its parameter ``varpi``; its azimuth ``chi_p``, elevation
+``nu_p``, the path frame ``R_p`` and the particle's rate ``varpi_dot`` follow by
+differentiation.  Straight segments between waypoints are the common case
+(:class:`WaypointPath`): there ``varpi`` is the arclength on the active
+segment, measured from its first waypoint.
+
+Waypoint switching (eq. 30) and the rule for ``varpi`` at a switch:
+
+* The segment from waypoint ``k`` to ``k + 1`` stays active while the VRP is
+  outside the sphere of acceptance of radius ``R`` around waypoint ``k + 1``.
+  The particle may run past the segment's end along its extension.
+* When the VRP enters the sphere, segment ``k + 1`` becomes active and the
+  particle is placed at the orthogonal projection of the VRP on the new
+  segment's line, ``varpi = t_{k+1}^T (p - w_{k+1})``: the along-track error
+  is zero just after the switch, the cross- and vertical-track errors are the
+  VRP's distance to the new line (at most ``R``), and ``varpi`` lies in
+  ``[-R, R]``.  The integral state is re-expressed in the new path frame,
+  ``z_int <- R_p,new^T R_p,old z_int``, so the NED disturbance estimate it holds
+  carries over (exact for an isotropic ``K_i``).
+* When the VRP enters the sphere of the last waypoint the path is complete and
+  a simulation ends there.
+"""
+
+import dataclasses
+
+import casadi as ca
+import numpy as np
+
+from vrpguide import kinematics, validation
+
+COINCIDENT_TOLERANCE = 1e-6  # waypoints closer than this are coincident (m)
+VERTICAL_TOLERANCE = 1e-9  # a segment with horizontal extent <= this * length is vertical (-)
+
+
+def path_angles(tangent):
+    """Azimuth ``chi_p`` and elevation ``nu_p`` (rad) of the tangent ``p_p'`` (eq. 8, NED)."""
+    return (
+        ca.atan2(tangent[1], tangent[0]),
+        ca.atan2(-tangent[2], ca.sqrt(tangent[0] ** 2 + tangent[1] ** 2)),
+    )
+
+
+def path_frame(chi_p, nu_p):
+    """``R_p = R_z(chi_p) R_y(nu_p)`` (eqs. 9-10): path frame to NED; its x axis is the tangent."""
+    return kinematics.rotation_z(chi_p) @ kinematics.rotation_y(nu_p)
+
+
+def path_frame_rate_matrix(chi_p, nu_p, chi_p_rate, nu_p_rate):
+    """``S_p`` of eq. (22) from the path angles and their time derivatives (rad, rad/s).
+
+    ``S_p`` is skew-symmetric and the corrected eq. (21) holds: ``d/dt R_p^T =
+    S_p R_p^T`` (the paper prints ``S_p^T R_p^T``).
+    """
+    a = chi_p_rate * ca.cos(nu_p)
+    b = chi_p_rate * ca.sin(nu_p)
+    return ca.vertcat(
+        ca.horzcat(0, a, -nu_p_rate),
+        ca.horzcat(-a, 0, -b),
+        ca.horzcat(nu_p_rate, b, 0),
+    )
+
+
+def track_errors(vrp_position, particle_position, path_rotation):
+    """``epsilon = R_p^T (p - p_p) = [x_e, y_e, z_e]`` (eq. 11): along-, cross- and vertical-track errors (m)."""
+    return path_rotation.T @ (vrp_position - particle_position)
+
+
+def along_track_error(errors):
+    """``x_e``, the first entry of the track errors (m)."""
+    return errors[0]
+
+
+def cross_track_error(errors):
+    """``y_e``, the second entry of the track errors (m)."""
+    return errors[1]
+
+
+def vertical_track_error(errors):
+    """``z_e``, the third entry of the track errors (m)."""
+    return errors[2]
+
+
+def particle_rate(particle_speed, tangent):
+    """``varpi_dot = u_p / |p_p'(varpi)|`` (eq. 29, printed with omega), 1/s times the unit of varpi."""
+    return particle_speed / ca.sqrt(tangent[0] ** 2 + tangent[1] ** 2 + tangent[2] ** 2)
+
+
+@dataclasses.dataclass(frozen=True)
+class PathPoint:
+    """The path's geometry at the particle, as CasADi expressions (NED, SI units).
+
+    ``position`` p_p, ``tangent`` p_p' (per unit of varpi), ``azimuth`` chi_p and
+    ``elevation`` nu_p (rad), ``rotation`` R_p, and the derivatives of the
+    angles with respect to varpi (rad per unit of varpi), from which
+    ``S_p`` (eq. 22) follows for a given varpi_dot.
+    """
+
+    position: ca.SX
+    tangent: ca.SX
+    azimuth: ca.SX
+    elevation: ca.SX
+    rotation: ca.SX
+    azimuth_per_varpi: ca.SX
+    elevation_per_varpi: ca.SX
+
+    def rate_matrix(self, varpi_rate):
+        """``S_p`` (eq. 22) for the particle moving at ``varpi_rate``."""
+        return path_frame_rate_matrix(
+            self.azimuth, self.elevation, self.azimuth_per_varpi * varpi_rate, self.elevation_per_varpi * varpi_rate
+        )
+
+
+def path_point(position_of, varpi):
+    """The :class:`PathPoint` of the path ``position_of(varpi) -> SX(3)`` at ``varpi``.
+
+    ``position_of`` builds the CasADi expression of ``p_p``; ``varpi`` must be a
+    symbolic primitive (an ``SX.sym`` or an entry of one).  Derivatives are
+    exact (CasADi AD).
+    """
+    position = position_of(varpi)
+    tangent = ca.jacobian(position, varpi)
+    azimuth, elevation = path_angles(tangent)
+    return PathPoint(
+        position=position,
+        tangent=tangent,
+        azimuth=azimuth,
+        elevation=elevation,
+        rotation=path_frame(azimuth, elevation),
+        azimuth_per_varpi=ca.jacobian(azimuth, varpi),
+        elevation_per_varpi=ca.jacobian(elevation, varpi),
+    )
+
+
+def segment_position(start, end):
+    """``p_p(varpi) = w_k + varpi t_k``: a straight segment, ``varpi`` its arclength from ``start`` (m)."""
+    direction = end - start
+    unit = direction / ca.sqrt(ca.sumsqr(direction))
+    return lambda varpi: start + varpi * unit
+
+
+def helix_position(radius, climb_per_radian, centre=(0.0, 0.0, 0.0)):
+    """A helix about the NED z axis: ``p_p(varpi) = c + [R cos varpi, R sin varpi, -h varpi]``.
+
+    ``varpi`` is the angle (rad); ``climb_per_radian`` ``h`` (m/rad) > 0 climbs
+    (z decreasing).  A regular path whose frame turns and tilts continuously.
+    """
+    centre = ca.DM(centre)
+    return lambda varpi: centre + ca.vertcat(
+        radius * ca.cos(varpi), radius * ca.sin(varpi), -climb_per_radian * varpi
+    )
+
+
+def select(table, index, count):
+    """Row ``index`` of ``table`` (``count`` rows of 3, flattened) for a symbolic integer-valued ``index``.
+
+    Evaluates ``sum_k [index == k] table_k``; an index outside ``0..count-1`` gives zeros.
+    """
+    total = ca.SX.zeros(3)
+    for k in range(count):
+        total += ca.if_else(index == k, table[3 * k : 3 * k + 3], ca.SX.zeros(3))
+    return total
+
+
+@dataclasses.dataclass(frozen=True)
+class WaypointPath:
+    """Straight segments between 3-D waypoints (NED, m) with a sphere of acceptance (eq. 30).
+
+    Parameters
+    ----------
+    waypoints : (n, 3) array-like, n >= 2, NED positions (m).
+    acceptance_radius : radius ``R`` of the sphere of acceptance (m), 0 < R < every segment length.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two waypoints, non-finite entries, coincident consecutive
+        waypoints, a vertical segment (azimuth undefined), or an acceptance
+        radius not smaller than a segment.
+    """
+
+    waypoints: np.ndarray
+    acceptance_radius: float
+
+    def __post_init__(self):
+        try:
+            points = np.array(self.waypoints, dtype=float)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"waypoints must be an (n, 3) array of NED positions (m), got {self.waypoints!r}") from error
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise ValueError(f"waypoints must be an (n, 3) array of NED positions (m), got shape {points.shape}")
+        if points.shape[0] < 2:
+            raise ValueError(f"waypoints must hold at least 2 waypoints, got {points.shape[0]}")
+        validation.finite(points.ravel(), "waypoints (flattened row by row)")
+        radius = validation.scalar(self.acceptance_radius, "acceptance_radius", low=0.0, low_open=True, unit="m")
+        for k in range(points.shape[0] - 1):
+            step = points[k + 1] - points[k]
+            length = float(np.linalg.norm(step))
+            if length <= COINCIDENT_TOLERANCE:
+                raise ValueError(
+                    f"waypoints {k} and {k + 1} are coincident ({length:.3g} m apart); consecutive waypoints "
+                    f"must be more than {COINCIDENT_TOLERANCE} m apart"
+                )
+            if float(np.hypot(step[0], step[1])) <= VERTICAL_TOLERANCE * length:
+                raise ValueError(
+                    f"segment {k} (waypoints {k} -> {k + 1}) is vertical: its azimuth chi_p (eq. 8a) is undefined; "
+                    "give it a horizontal extent"
+                )
+            if radius >= length:
+                raise ValueError(
+                    f"acceptance_radius must be smaller than every segment: {radius} m >= length {length:.6g} m "
+                    f"of segment {k} (waypoints {k} -> {k + 1})"
+                )
+        points.flags.writeable = False
+        object.__setattr__(self, "waypoints", points)
+        object.__setattr__(self, "acceptance_radius", radius)
+
+    @property
+    def count(self):
+        """Number of waypoints."""
+        return self.waypoints.shape[0]
+
+    @property
+    def segment_lengths(self):
+        """Lengths of the segments (m)."""
+        return np.linalg.norm(np.diff(self.waypoints, axis=0), axis=1)
+
+    @property
+    def length(self):
+        """Total length of the path (m)."""
+        return float(np.sum(self.segment_lengths))
+
+    def segment_angles(self, k):
+        """``(chi_p, nu_p)`` (rad) of segment ``k`` (eq. 8)."""
+        step = self.waypoints[k + 1] - self.waypoints[k]
+        return float(np.arctan2(step[1], step[0])), float(np.arctan2(-step[2], np.hypot(step[0], step[1])))
+
+    def padded(self, max_waypoints):
+        """The waypoints flattened and zero-padded to ``max_waypoints`` rows (for a parameter vector)."""
+        if self.count > max_waypoints:
+            raise ValueError(
+                f"waypoints must hold at most {max_waypoints} waypoints for this compiled library, got {self.count}; "
+                "build a library with a larger max_waypoints"
+            )
+        table = np.zeros((max_waypoints, 3))
+        table[: self.count] = self.waypoints
+        return table.ravel()
