@@ -106,3 +106,6 @@ def test_select_picks_a_row_and_zeros_outside():
     f = ca.Function("sel", [k], [path.select(table, k, 4)])
     np.testing.assert_array_equal(np.array(f(2)).ravel(), [6, 7, 8])
     np.testing.assert_array_equal(np.array(f(7)).ravel(), [0, 0, 0])
+    g = ca.Function("sel", [k], [path.select(table, k, 4, 1)])
+    np.testing.assert_array_equal(np.array(g(1)).ravel(), [6, 7, 8])
+    np.testing.assert_array_equal(np.array(g(3)).ravel(), [0, 0, 0])

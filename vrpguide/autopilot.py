@@ -44,22 +44,6 @@ LOG = (
 INTEGRAL_ACTUATOR = (2, 0, 1)  # x_e <-> propeller, y_e <-> rudder, z_e <-> stern plane (indices into ui)
 
 
-def segment_geometry(segment, values, layout):
-    """``(start, end, after)`` waypoints of the active segment and of the next one (NED).
-
-    ``after`` continues the path past ``end``; when ``end`` is the last
-    waypoint it is the extension of the active segment (so the next-segment
-    quantities stay finite and unused).
-    """
-    count = values["waypoint_count"]
-    table = values["waypoints"]
-    n = layout.max_waypoints
-    start = path.select(table, segment, n)
-    end = path.select(table, segment + 1, n)
-    after = ca.if_else(segment + 2 < count, path.select(table, segment + 2, n), 2 * end - start)
-    return start, end, after
-
-
 def autopilot_function(
     layout=parameters.ParameterLayout(),
     handy_method="exact",
@@ -73,6 +57,7 @@ def autopilot_function(
     ``"exact"`` (:func:`vrpguide.control.allocate`) or ``"paper"``.
     """
     attitude = remus100.EULER
+    law = guidance.guidance_function(layout, handy_method)
     x = ca.SX.sym("x", len(CONTROLLER_STATE))
     y = ca.SX.sym("y", 12)
     p = layout.symbol()
@@ -80,26 +65,10 @@ def autopilot_function(
     varpi, integral, segment = x[0], x[1:4], x[4]
     nu, pose = y[0:6], y[6:12]
     step = values["step"]
+    g = law(x=ca.vertcat(y, x), p=p)
 
-    start, end, after = segment_geometry(segment, values, layout)
-    law = guidance.guidance_law(
-        pose,
-        varpi,
-        integral,
-        path.segment_position(start, end),
-        values["vrp"],
-        values["k_p"],
-        values["k_i"],
-        values["particle_speed"],
-        values["tracking_gain"],
-        attitude,
-        handy_method,
-    )
-    variables = ca.vertcat(pose, varpi, integral)
-    rates = ca.vertcat(remus100.pose_rate(pose, nu, attitude), law.varpi_rate, law.errors)
-    velocity_rate = control.commanded_velocity_rate(law.velocity, variables, rates)
     force = control.feedback_linearizing_force(
-        nu, law.velocity, velocity_rate, pose, values["inner_gains"], attitude, model
+        nu, g["velocity"], g["velocity_rate"], pose, values["inner_gains"], attitude, model
     )
     applied = [force[k] for k in control.APPLIED_DOFS]
     allocated = control.ALLOCATIONS[allocation](*applied, nu, model)
@@ -107,32 +76,33 @@ def autopilot_function(
     # Discrete update of the path state (once per period).
     frozen = ca.vertcat(*[allocated.saturated[k] for k in INTEGRAL_ACTUATOR])
     limit = values["integral_limit"]
-    integral_next = ca.fmin(ca.fmax(integral + step * law.errors * (1 - frozen), -limit), limit)
-    varpi_next = varpi + step * law.varpi_rate
-    offset = law.vrp_position - end
+    integral_next = ca.fmin(ca.fmax(integral + step * g["errors"] * (1 - frozen), -limit), limit)
+    varpi_next = varpi + step * g["varpi_rate"]
+    _, end, after = path.waypoint_segment(segment, values["waypoint_count"], values["waypoints"], layout.max_waypoints)
+    offset = g["vrp_position"] - end
     inside = ca.dot(offset, offset) <= values["acceptance_radius"] ** 2
     last = segment + 2 >= values["waypoint_count"]
     switch = ca.logic_and(inside, ca.logic_not(last))
-    next_point = path.path_point(path.segment_position(end, after), varpi)
-    next_varpi = ca.dot(next_point.tangent, offset)
-    rotated = next_point.rotation.T @ (law.point.rotation @ integral_next)
+    next_chi, next_nu = path.path_angles(after - end)
+    next_rotation = path.path_frame(next_chi, next_nu)
+    old_rotation = path.path_frame(g["path_angles"][0], g["path_angles"][1])
+    rotated = next_rotation.T @ (old_rotation @ integral_next)
     x_next = ca.vertcat(
-        ca.if_else(switch, next_varpi, varpi_next),
+        ca.if_else(switch, ca.dot(next_rotation[:, 0], offset), varpi_next),
         ca.if_else(switch, rotated, integral_next),
         segment + switch,
     )
     status = ca.if_else(ca.logic_and(inside, last), 1, 0)
     log = ca.vertcat(
-        law.errors,
-        law.velocity,
-        velocity_rate,
+        g["errors"],
+        g["velocity"],
+        g["velocity_rate"],
         ca.vertcat(*applied),
         allocated.saturated,
-        law.vrp_position,
-        law.point.position,
-        law.point.azimuth,
-        law.point.elevation,
-        law.desired_speed,
+        g["vrp_position"],
+        g["particle_position"],
+        g["path_angles"],
+        g["desired_speed"],
     )
     return ca.Function(
         name,

@@ -23,20 +23,19 @@ Status: 0 running, 1 path complete, 2 diverged (``|eps| > divergence_limit``).
 
 import casadi as ca
 
-from vrpguide import autopilot, guidance, kinematics, lyapunov, parameters, path, remus100
+from vrpguide import autopilot, guidance, lyapunov, parameters, remus100
 
 VEHICLE_SIZE = 12
 STATE_SIZE = VEHICLE_SIZE + len(autopilot.CONTROLLER_STATE) + 3
 INPUT_SIZE = 9
 STATUS_RUNNING, STATUS_COMPLETE, STATUS_DIVERGED = 0, 1, 2
-LYAPUNOV_OUTPUTS = ("V", "V_dot_formula", "V_dot_kinematic", "V_dot_closed_loop")
 LOG = (
     ("status", 1),
     ("speed", 1),  # U = |nu1| (m/s)
     ("vrp_position", 3),  # true VRP (NED, m)
     ("particle_position", 3),
     ("errors", 3),  # true eps (m)
-    ("lyapunov", 4),  # LYAPUNOV_OUTPUTS
+    ("lyapunov", 4),  # lyapunov.OUTPUTS
     ("commanded", 3),  # autopilot output [delta_r, delta_s, n]
     ("applied", 3),  # after the rate limiter
     ("autopilot", sum(size for _, size in autopilot.LOG)),
@@ -61,53 +60,6 @@ def rk4_step(f, x, h):
     return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
-def lyapunov_function_of_state(layout=parameters.ParameterLayout(), handy_method="exact", name="vrpguide_lyapunov"):
-    """``casadi.Function`` ``name(x, p) -> (V, V_dot_formula, V_dot_kinematic, V_dot_closed_loop)``.
-
-    ``x = [vehicle (12), x_ctrl (5)]`` (true state).  ``V`` of eq. (20);
-    ``V_dot_formula`` of eq. (26) with ``u_d`` of eq. (28); the two others
-    differentiate ``V`` exactly along ``eta_dot = J(eta) nu_c`` (the paper's
-    kinematic closed loop) and along ``eta_dot = J(eta) nu`` (the actual motion),
-    both with ``varpi_dot`` of eq. (29) and ``z_int_dot = eps``.
-    """
-    attitude = remus100.EULER
-    x = ca.SX.sym("x", VEHICLE_SIZE + len(autopilot.CONTROLLER_STATE))
-    p = layout.symbol()
-    values = layout.split(p)
-    nu, pose = x[0:6], x[6:12]
-    varpi, integral, segment = x[12], x[13:16], x[16]
-    start, end, _ = autopilot.segment_geometry(segment, values, layout)
-    law = guidance.guidance_law(
-        pose,
-        varpi,
-        integral,
-        path.segment_position(start, end),
-        values["vrp"],
-        values["k_p"],
-        values["k_i"],
-        values["particle_speed"],
-        values["tracking_gain"],
-        attitude,
-        handy_method,
-    )
-    value = lyapunov.lyapunov_function(law.errors, integral, values["k_i"])
-    variables = ca.vertcat(pose, varpi, integral)
-
-    def along(velocity):
-        rates = ca.vertcat(remus100.pose_rate(pose, velocity, attitude), law.varpi_rate, law.errors)
-        return lyapunov.lyapunov_rate_along(value, variables, rates)
-
-    formula = lyapunov.lyapunov_rate_formula(law.errors, values["k_p"], law.desired_speed, values["particle_speed"])
-    return ca.Function(
-        name,
-        [x, p],
-        [value, formula, along(law.velocity), along(nu)],
-        ["x", "p"],
-        list(LYAPUNOV_OUTPUTS),
-        {"cse": True},
-    )
-
-
 def step_function(
     layout=parameters.ParameterLayout(),
     handy_method="exact",
@@ -118,7 +70,8 @@ def step_function(
     """``casadi.Function`` ``name(x, u, p) -> (x_next, log)``: one period of the closed loop."""
     pilot = autopilot.autopilot_function(layout, handy_method, allocation, model)
     plant = remus100.xdot_function(remus100.EULER, model)
-    lyap = lyapunov_function_of_state(layout, handy_method)
+    law = guidance.guidance_function(layout, handy_method)
+    lyap = lyapunov.state_function(layout, handy_method)
     x = ca.SX.sym("x", STATE_SIZE)
     u = ca.SX.sym("u", INPUT_SIZE)
     p = layout.symbol()
@@ -136,18 +89,16 @@ def step_function(
     vehicle_next = rk4_step(lambda s: plant(s, applied, current)[0], vehicle, step)
 
     # True quantities at the start of the period, for the log.
-    segment, varpi = controller[4], controller[0]
-    start, end, _ = autopilot.segment_geometry(segment, values, layout)
-    particle = path.segment_position(start, end)(varpi)
-    rotation = remus100.rotation_of(vehicle[6:12], remus100.EULER)
-    vrp = kinematics.vrp_position(vehicle[6:9], rotation, values["vrp"])
-    chi_p, nu_p = path_angles_of_segment(start, end)
-    errors = path.track_errors(vrp, particle, path.path_frame(chi_p, nu_p))
+    true_state = ca.vertcat(vehicle, controller)
+    g = law(x=true_state, p=p)
+    errors = g["errors"]
     diverged = ca.sqrt(ca.dot(errors, errors)) > values["divergence_limit"]
     status = ca.if_else(diverged, STATUS_DIVERGED, complete)
     speed = ca.sqrt(ca.dot(vehicle[0:3], vehicle[0:3]))
-    lyapunov_values = ca.vertcat(*lyap(ca.vertcat(vehicle, controller), p))
-    log = ca.vertcat(status, speed, vrp, particle, errors, lyapunov_values, commanded, applied, pilot_log)
+    lyapunov_values = ca.vertcat(*lyap(true_state, p))
+    log = ca.vertcat(
+        status, speed, g["vrp_position"], g["particle_position"], errors, lyapunov_values, commanded, applied, pilot_log
+    )
     return ca.Function(
         name,
         [x, u, p],
@@ -157,7 +108,3 @@ def step_function(
         {"cse": True},
     )
 
-
-def path_angles_of_segment(start, end):
-    """``(chi_p, nu_p)`` of the straight segment ``start -> end`` (eq. 8)."""
-    return path.path_angles(end - start)

@@ -18,7 +18,7 @@ import casadi as ca
 from vrpguide import handy, kinematics, path, remus100
 
 
-def _gain_matrix(gain):
+def gain_matrix(gain):
     """A 3x3 gain from a 3-vector (diagonal) or a 3x3 matrix."""
     gain = ca.SX(gain) if not isinstance(gain, ca.SX) else gain
     return ca.diag(gain) if gain.shape == (3, 1) else gain
@@ -35,7 +35,7 @@ def virtual_control(errors, integral, path_rotation, desired_speed, k_p, k_i):
     ``k_p``, ``k_i``: 3-vectors (diagonal gains) or 3x3 matrices (1/s, 1/s^2).
     """
     v_d = ca.vertcat(desired_speed, 0, 0)
-    return path_rotation @ (v_d - _gain_matrix(k_p) @ errors - _gain_matrix(k_i) @ integral)
+    return path_rotation @ (v_d - gain_matrix(k_p) @ errors - gain_matrix(k_i) @ integral)
 
 
 def commanded_velocity(rotation, lambda1, vrp, handy_matrix):
@@ -112,3 +112,61 @@ def guidance_law(
         velocity=commanded_velocity(rotation, lambda1, vrp, h),
         varpi_rate=path.particle_rate(particle_speed, point.tangent),
     )
+
+
+GUIDANCE_OUTPUTS = (
+    ("velocity", 6),  # nu_c (BODY)
+    ("velocity_rate", 6),  # nu_c_dot (BODY)
+    ("errors", 3),  # eps (path frame, m)
+    ("lambda1", 3),  # NED (m/s)
+    ("varpi_rate", 1),
+    ("vrp_position", 3),  # NED (m)
+    ("particle_position", 3),  # NED (m)
+    ("path_angles", 2),  # [chi_p, nu_p] (rad)
+    ("desired_speed", 1),  # u_d (m/s)
+)
+
+
+def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
+    """``casadi.Function`` ``name(x, p)`` of the guidance law on the active waypoint segment.
+
+    ``x = [nu (6), eta (6, Euler), varpi, z_int (3), segment]`` (BODY, NED,
+    m, m s, -) and ``p`` of :mod:`vrpguide.parameters`.  Outputs
+    ``GUIDANCE_OUTPUTS``: ``nu_c`` (eq. 14) and its exact time derivative by
+    forward-mode AD along ``eta_dot = J(eta) nu``, ``varpi_dot`` (eq. 29) and
+    ``z_int_dot = eps``; the track errors (eq. 11), ``lambda_1`` (eq. 15b),
+    ``varpi_dot``, the VRP and particle positions, ``chi_p, nu_p`` and ``u_d``.
+    """
+    attitude = remus100.EULER
+    x = ca.SX.sym("x", 17)
+    p = layout.symbol()
+    values = layout.split(p)
+    nu, pose, varpi, integral, segment = x[0:6], x[6:12], x[12], x[13:16], x[16]
+    start, end, _ = path.waypoint_segment(segment, values["waypoint_count"], values["waypoints"], layout.max_waypoints)
+    law = guidance_law(
+        pose,
+        varpi,
+        integral,
+        path.segment_position(start, end),
+        values["vrp"],
+        values["k_p"],
+        values["k_i"],
+        values["particle_speed"],
+        values["tracking_gain"],
+        attitude,
+        handy_method,
+    )
+    variables = ca.vertcat(pose, varpi, integral)
+    rates = ca.vertcat(remus100.pose_rate(pose, nu, attitude), law.varpi_rate, law.errors)
+    outputs = [
+        law.velocity,
+        ca.jtimes(law.velocity, variables, rates),
+        law.errors,
+        law.lambda1,
+        law.varpi_rate,
+        law.vrp_position,
+        law.point.position,
+        ca.vertcat(law.point.azimuth, law.point.elevation),
+        law.desired_speed,
+    ]
+    return ca.Function(name, [x, p], outputs, ["x", "p"], [n for n, _ in GUIDANCE_OUTPUTS], {"cse": True})

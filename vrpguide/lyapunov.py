@@ -17,12 +17,14 @@ the actual closed loop.
 
 import casadi as ca
 
-from vrpguide import guidance
+from vrpguide import guidance, parameters, remus100
+
+OUTPUTS = ("V", "V_dot_formula", "V_dot_kinematic", "V_dot_closed_loop")
 
 
 def lyapunov_function(errors, integral, k_i):
     """``V = 1/2 eps^T eps + 1/2 z_int^T K_i z_int`` (eq. 20), m^2."""
-    return 0.5 * ca.dot(errors, errors) + 0.5 * ca.dot(integral, guidance._gain_matrix(k_i) @ integral)
+    return 0.5 * ca.dot(errors, errors) + 0.5 * ca.dot(integral, guidance.gain_matrix(k_i) @ integral)
 
 
 def lyapunov_rate_formula(errors, k_p, desired_speed, particle_speed):
@@ -30,9 +32,38 @@ def lyapunov_rate_formula(errors, k_p, desired_speed, particle_speed):
 
     With ``u_d = u_p - k_x x_e`` (eq. 28) this is ``-eps^T K_p eps - k_x x_e^2``.
     """
-    return -ca.dot(errors, guidance._gain_matrix(k_p) @ errors) + (desired_speed - particle_speed) * errors[0]
+    return -ca.dot(errors, guidance.gain_matrix(k_p) @ errors) + (desired_speed - particle_speed) * errors[0]
 
 
 def lyapunov_rate_along(value, variables, rates):
     """``d/dt V`` along ``variables_dot = rates`` (forward-mode AD; ``variables`` symbolic primitives)."""
     return ca.jtimes(value, variables, rates)
+
+
+def state_function(layout=parameters.ParameterLayout(), handy_method="exact", name="vrpguide_lyapunov"):
+    """``casadi.Function`` ``name(x, p) -> (V, V_dot_formula, V_dot_kinematic, V_dot_closed_loop)``.
+
+    ``x = [nu (6), eta (6), varpi, z_int (3), segment]`` (the state of
+    :func:`vrpguide.guidance.guidance_function`).  ``V`` of eq. (20);
+    ``V_dot_formula`` of eq. (26) with ``u_d`` of eq. (28); the other two
+    differentiate ``V`` exactly along ``eta_dot = J(eta) nu_c`` (the paper's
+    kinematic closed loop) and along ``eta_dot = J(eta) nu`` (the actual
+    motion), both with ``varpi_dot`` of eq. (29) and ``z_int_dot = eps``.
+    """
+    law = guidance.guidance_function(layout, handy_method)
+    x = ca.SX.sym("x", 17)
+    p = layout.symbol()
+    values = layout.split(p)
+    nu, pose, integral = x[0:6], x[6:12], x[13:16]
+    g = law(x=x, p=p)
+    value = lyapunov_function(g["errors"], integral, values["k_i"])
+    variables = ca.vertcat(pose, x[12], integral)
+
+    def along(velocity):
+        rates = ca.vertcat(remus100.pose_rate(pose, velocity, remus100.EULER), g["varpi_rate"], g["errors"])
+        return lyapunov_rate_along(value, variables, rates)
+
+    formula = lyapunov_rate_formula(g["errors"], values["k_p"], g["desired_speed"], values["particle_speed"])
+    return ca.Function(
+        name, [x, p], [value, formula, along(g["velocity"]), along(nu)], ["x", "p"], list(OUTPUTS), {"cse": True}
+    )

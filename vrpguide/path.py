@@ -153,15 +153,33 @@ def helix_position(radius, climb_per_radian, centre=(0.0, 0.0, 0.0)):
     )
 
 
-def select(table, index, count):
-    """Row ``index`` of ``table`` (``count`` rows of 3, flattened) for a symbolic integer-valued ``index``.
+def select(table, index, count, offset=0):
+    """Row ``index + offset`` of ``table`` (``count`` rows of 3, flattened) for a symbolic integer-valued ``index``.
 
-    Evaluates ``sum_k [index == k] table_k``; an index outside ``0..count-1`` gives zeros.
+    Evaluates ``sum_k [index == k] table_(k + offset)``, so that selections with
+    different offsets share the ``count`` comparisons; a row outside the table
+    gives zeros.
     """
     total = ca.SX.zeros(3)
-    for k in range(count):
-        total += ca.if_else(index == k, table[3 * k : 3 * k + 3], ca.SX.zeros(3))
+    for k in range(max(count - offset, 0)):
+        row = k + offset
+        total += ca.if_else(index == k, table[3 * row : 3 * row + 3], ca.SX.zeros(3))
     return total
+
+
+def waypoint_segment(segment, waypoint_count, table, max_waypoints):
+    """``(start, end, after)``: the waypoints of the active segment and the one after ``end`` (NED).
+
+    ``segment`` is the symbolic index ``k`` of the active segment (waypoint
+    ``k`` to ``k + 1``); ``table`` the flattened, zero-padded waypoints.
+    ``after`` continues the path past ``end``; when ``end`` is the last
+    waypoint it is the extension of the active segment, so that next-segment
+    quantities stay finite (and unused).
+    """
+    start = select(table, segment, max_waypoints)
+    end = select(table, segment, max_waypoints, 1)
+    after = ca.if_else(segment + 2 < waypoint_count, select(table, segment, max_waypoints, 2), 2 * end - start)
+    return start, end, after
 
 
 @dataclasses.dataclass(frozen=True)

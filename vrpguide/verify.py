@@ -367,7 +367,7 @@ def _random_closed_loop_point(rng, layout):
 
 def check_lyapunov_end_to_end():
     layout = parameters.ParameterLayout(8)
-    f = closed_loop.lyapunov_function_of_state(layout)
+    f = lyapunov.state_function(layout)
 
     def residual(rng):
         x, p = _random_closed_loop_point(rng, layout)

@@ -1,0 +1,1 @@
+"""Writes ``generated/`` from the registry: ``python -m codegen`` (``--check`` to compare)."""

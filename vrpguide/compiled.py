@@ -1,0 +1,284 @@
+"""Build, cache and load the compiled library: three small steps.
+
+* :func:`build` compiles C sources with the system compiler (``$CC`` or
+  ``cc``) using ``-O3 -std=c99 -Wall -Wextra -Werror -Wno-unused-parameter``
+  (never ``-ffast-math``: in a shared library it would switch the whole
+  process to flush-to-zero and drop NaN checks), with hidden visibility so
+  that only the ``vrpguide_`` API is exported.  The library is named after a
+  hash of the sources, the flags and the compiler, and cached: a library
+  rebuilt at the same path inside one process would silently keep the old
+  code.
+* :func:`load` opens it with ctypes; :class:`CompiledFunction` reads each
+  function's sizes from the library itself (its ``_work`` query and
+  sparsity patterns) and preallocates the buffers once.
+* :func:`default_library` does both for the committed ``generated/`` sources
+  and returns ``None`` (after a one-line notice) where no compiler exists, so
+  that callers fall back to the CasADi virtual machine.
+
+The cache folder is ``$VRPGUIDE_BUILD_DIR`` if set, else ``.build/`` (git-ignored)
+in a source checkout, else ``$XDG_CACHE_HOME/vrpguide`` (``~/.cache/vrpguide``).
+"""
+
+import ctypes
+import functools
+import hashlib
+import importlib.resources
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+FLAGS = (
+    "-O3",
+    "-std=c99",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-Wno-unused-parameter",
+    "-fPIC",
+    "-shared",
+    "-fvisibility=hidden",
+    "-DGCC_HASCLASSVISIBILITY",
+)
+CASADI_INT = ctypes.c_longlong  # CasADi's default casadi_int (long long int)
+REAL_POINTER = ctypes.POINTER(ctypes.c_double)
+INT_POINTER = ctypes.POINTER(CASADI_INT)
+
+
+class BuildError(RuntimeError):
+    """The C compiler failed; the message holds its output."""
+
+
+def _source_checkout():
+    """The repository root when running from a source checkout, else None."""
+    root = pathlib.Path(__file__).resolve().parent.parent
+    if (root / "pyproject.toml").is_file() and (root / "generated").is_dir():
+        return root
+    return None
+
+
+def generated_sources():
+    """``{file name: text}`` of the committed generated C (installed package data or the checkout's generated/)."""
+    root = _source_checkout()
+    if root is not None:
+        folder = root / "generated"
+    else:
+        folder = importlib.resources.files("vrpguide") / "generated"
+    files = {p.name: p.read_text() for p in folder.iterdir() if p.name.endswith((".c", ".h"))}
+    if not files:
+        raise FileNotFoundError(f"no generated C sources in {folder}; run `python -m codegen`")
+    return dict(sorted(files.items()))
+
+
+def build_directory():
+    """The cache folder for compiled libraries (see the module docstring)."""
+    if os.environ.get("VRPGUIDE_BUILD_DIR"):
+        return pathlib.Path(os.environ["VRPGUIDE_BUILD_DIR"])
+    root = _source_checkout()
+    if root is not None:
+        return root / ".build"
+    cache = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return pathlib.Path(cache) / "vrpguide"
+
+
+def find_compiler():
+    """The C compiler command (``$CC`` or ``cc``/``gcc`` on PATH), or None."""
+    candidate = os.environ.get("CC")
+    if candidate:
+        return shutil.which(candidate.split()[0]) and candidate
+    for name in ("cc", "gcc"):
+        if shutil.which(name):
+            return name
+    return None
+
+
+@functools.cache
+def _compiler_identity(compiler):
+    result = subprocess.run([compiler, "--version"], capture_output=True, text=True, check=False)
+    return (result.stdout.splitlines() or [""])[0]
+
+
+def library_hash(sources, compiler):
+    """Hash of the sources, the flags and the compiler's identity (hex)."""
+    digest = hashlib.sha256()
+    for name, text in sorted(sources.items()):
+        digest.update(name.encode() + b"\0" + text.encode() + b"\0")
+    digest.update(" ".join(FLAGS).encode() + b"\0" + _compiler_identity(compiler).encode())
+    return digest.hexdigest()[:20]
+
+
+def build(sources, directory=None, compiler=None):
+    """Compile ``sources`` (``{file name: text}``) into a cached shared library; returns its path."""
+    compiler = compiler or find_compiler()
+    if compiler is None:
+        raise BuildError("no C compiler found: install gcc or set CC")
+    directory = pathlib.Path(directory or build_directory())
+    key = library_hash(sources, compiler)
+    library = directory / f"libvrpguide-{key}.so"
+    if library.exists():
+        return library
+    source_dir = directory / f"src-{key}"
+    source_dir.mkdir(parents=True, exist_ok=True)
+    for name, text in sources.items():
+        (source_dir / name).write_text(text)
+    partial = directory / f".libvrpguide-{key}.{os.getpid()}.so"
+    command = [*compiler.split(), *FLAGS, "-o", str(partial), *sorted(str(source_dir / n) for n in sources if n.endswith(".c")), "-lm"]
+    result = subprocess.run(command, capture_output=True, text=True, check=False)
+    if result.returncode != 0:
+        raise BuildError(f"{' '.join(command)} failed:\n{result.stderr}")
+    os.replace(partial, library)  # atomic: concurrent builders never see a partial file
+    return library
+
+
+class CompiledFunction:
+    """A generated function in a loaded library, called through ctypes with preallocated buffers."""
+
+    def __init__(self, library, name):
+        self.name = name
+        self._function = getattr(library, name)
+        self._function.restype = ctypes.c_int
+        self._function.argtypes = [
+            ctypes.POINTER(REAL_POINTER),
+            ctypes.POINTER(REAL_POINTER),
+            INT_POINTER,
+            REAL_POINTER,
+            ctypes.c_int,
+        ]
+        count = getattr(library, f"{name}_n_in")
+        count.restype = CASADI_INT
+        self.n_in = int(count())
+        count = getattr(library, f"{name}_n_out")
+        count.restype = CASADI_INT
+        self.n_out = int(count())
+        self.shape_in = [self._shape(library, f"{name}_sparsity_in", k) for k in range(self.n_in)]
+        self.shape_out = [self._shape(library, f"{name}_sparsity_out", k) for k in range(self.n_out)]
+        sizes = [CASADI_INT() for _ in range(4)]
+        getattr(library, f"{name}_work")(*[ctypes.byref(s) for s in sizes])
+        self.sz_arg, self.sz_res, self.sz_iw, self.sz_w = (int(s.value) for s in sizes)
+        self._iw = np.zeros(max(self.sz_iw, 1), dtype=np.int64)
+        self._w = np.zeros(max(self.sz_w, 1))
+        self._arg = (REAL_POINTER * max(self.sz_arg, self.n_in))()
+        self._res = (REAL_POINTER * max(self.sz_res, self.n_out))()
+
+    @staticmethod
+    def _shape(library, symbol, k):
+        query = getattr(library, symbol)
+        query.restype = INT_POINTER
+        query.argtypes = [CASADI_INT]
+        pattern = query(k)
+        rows, cols = int(pattern[0]), int(pattern[1])
+        # CasADi's compressed column storage: [rows, cols, colind..., row...], or [rows, cols, 1] when dense
+        # (a real colind always starts with 0).
+        dense = int(pattern[2]) == 1 or int(pattern[2 + cols]) == rows * cols
+        if not dense:
+            raise ValueError(f"{symbol}({k}) is sparse; only dense inputs and outputs are supported")
+        return rows, cols
+
+    def bind(self, inputs, outputs):
+        """A zero-argument callable evaluating into ``outputs`` from ``inputs`` (float64 arrays, kept alive)."""
+        for k, array in enumerate(inputs):
+            self._arg[k] = array.ctypes.data_as(REAL_POINTER)
+        for k, array in enumerate(outputs):
+            self._res[k] = array.ctypes.data_as(REAL_POINTER)
+        function, arg, res = self._function, self._arg, self._res
+        iw, w = self._iw.ctypes.data_as(INT_POINTER), self._w.ctypes.data_as(REAL_POINTER)
+
+        def evaluate():
+            if function(arg, res, iw, w, 0):
+                raise RuntimeError(f"{self.name} returned an error")
+
+        evaluate.keep_alive = (inputs, outputs)
+        return evaluate
+
+    def __call__(self, *inputs):
+        """Evaluate at numeric inputs; returns a list of float64 arrays shaped like the outputs."""
+        if len(inputs) != self.n_in:
+            raise ValueError(f"{self.name} takes {self.n_in} inputs, got {len(inputs)}")
+        arrays = []
+        for k, value in enumerate(inputs):
+            array = np.ascontiguousarray(np.asarray(value, dtype=float).reshape(self.shape_in[k], order="F").ravel("F"))
+            arrays.append(array)
+        outputs = [np.zeros(r * c) for r, c in self.shape_out]
+        self.bind(arrays, outputs)()
+        return [out.reshape(shape, order="F") for out, shape in zip(outputs, self.shape_out)]
+
+
+class Driver:
+    """The compiled time loop ``vrpguide_simulate`` (see generated/vrpguide_driver.h)."""
+
+    def __init__(self, library):
+        self._run = library.vrpguide_simulate
+        self._run.restype = ctypes.c_int
+        self._run.argtypes = [REAL_POINTER, REAL_POINTER, REAL_POINTER, CASADI_INT, REAL_POINTER, REAL_POINTER,
+                              INT_POINTER, REAL_POINTER, INT_POINTER]
+        sizes = [CASADI_INT() for _ in range(3)]
+        library.vrpguide_simulate_sizes(*[ctypes.byref(s) for s in sizes])
+        self.state_size, self.input_size, self.log_size = (int(s.value) for s in sizes)
+        work = [CASADI_INT(), CASADI_INT()]
+        if library.vrpguide_simulate_work(*[ctypes.byref(s) for s in work]):
+            raise RuntimeError("vrpguide_simulate_work: the argument arrays are larger than compiled for")
+        self.sz_iw, self.sz_w = (int(s.value) for s in work)
+
+    def workspace(self):
+        """Fresh work buffers ``(iw, w)`` for one thread."""
+        return np.zeros(max(self.sz_iw, 1), dtype=np.int64), np.zeros(self.sz_w)
+
+    def run(self, x, inputs, p, states, log, workspace):
+        """Run ``len(inputs)`` periods from ``x`` (updated in place); returns ``(steps, status, bad_index)``.
+
+        ``inputs`` (n, input_size), ``states`` (n, state_size) or None, ``log``
+        (n, log_size): C-contiguous float64.  The GIL is released during the call.
+        """
+        iw, w = workspace
+        result = np.zeros(3, dtype=np.int64)
+        n = inputs.shape[0]
+        flag = self._run(
+            x.ctypes.data_as(REAL_POINTER),
+            inputs.ctypes.data_as(REAL_POINTER),
+            p.ctypes.data_as(REAL_POINTER),
+            n,
+            states.ctypes.data_as(REAL_POINTER) if states is not None else None,
+            log.ctypes.data_as(REAL_POINTER),
+            iw.ctypes.data_as(INT_POINTER),
+            w.ctypes.data_as(REAL_POINTER),
+            result.ctypes.data_as(INT_POINTER),
+        )
+        if flag:
+            raise RuntimeError("vrpguide_closed_loop_step returned an error")
+        return int(result[0]), int(result[1]), int(result[2])
+
+
+class Library:
+    """A loaded library: its registry functions by name and the driver."""
+
+    def __init__(self, path, names):
+        self.path = pathlib.Path(path)
+        self._cdll = ctypes.CDLL(str(path))
+        self.functions = {name: CompiledFunction(self._cdll, name) for name in names}
+        self.driver = Driver(self._cdll) if hasattr(self._cdll, "vrpguide_simulate") else None
+
+    def __getitem__(self, name):
+        return self.functions[name]
+
+
+def load(path, names):
+    """Open the library at ``path`` and bind the functions ``names``."""
+    return Library(path, names)
+
+
+@functools.cache
+def default_library():
+    """The library of the committed ``generated/`` sources, built once and cached; None without a compiler."""
+    from vrpguide import registry
+
+    if find_compiler() is None:
+        print(
+            "vrpguide: no C compiler found (install gcc or set CC); using the CasADi virtual machine, ~10x slower",
+            file=sys.stderr,
+        )
+        return None
+    path = build(generated_sources())
+    return load(path, [entry.name for entry in registry.entries()])

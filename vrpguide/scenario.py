@@ -1,0 +1,214 @@
+"""Scenarios: everything one run needs, as Python objects or TOML files, and the built-ins.
+
+A TOML scenario has a top level (``name``, ``description``, ``duration``) and
+the sections ``[path]``, ``[guidance]``, ``[initial]``, ``[noise]`` and
+``[current]``; every value is in SI units and radians (rpm for the
+propeller).  Unknown or invalid fields are errors naming the section and the
+field.  The built-ins live in ``vrpguide/scenarios/*.toml``, each commented
+with the reasons for its values.
+"""
+
+import dataclasses
+import importlib.resources
+import math
+import pathlib
+import tomllib
+
+import casadi as ca
+import numpy as np
+
+from vrpguide import current as current_models
+from vrpguide import kinematics, parameters, path, validation
+
+CURRENT_KINDS = {
+    "none": None,
+    "constant": current_models.ConstantCurrent,
+    "gauss-markov": current_models.GaussMarkovCurrent,
+    "mss": current_models.MssCurrentProfile,
+}
+
+
+class ScenarioError(ValueError):
+    """An invalid scenario; the message names the file, the section and the field."""
+
+
+@dataclasses.dataclass(frozen=True)
+class MeasurementNoise:
+    """White measurement noise added to the position (m) and the Euler angles (rad), per step."""
+
+    position_std: float = 0.1
+    attitude_std: float = 0.01
+
+    def __post_init__(self):
+        validation.scalar(self.position_std, "position_std", low=0.0, unit="m")
+        validation.scalar(self.attitude_std, "attitude_std", low=0.0, unit="rad")
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """One closed-loop run: path, guidance settings, initial condition, current, noise and time limit.
+
+    ``initial_varpi`` (m) places the particle on the first segment; ``None``
+    puts it at the projection of the initial VRP, so that the along-track
+    error starts at zero.
+    """
+
+    name: str
+    path: path.WaypointPath
+    settings: parameters.GuidanceSettings = parameters.GuidanceSettings()
+    initial_velocity: tuple = (1.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # [u v w p q r] BODY (m/s, rad/s)
+    initial_position: tuple = (0.0, 0.0, 0.0)  # NED (m)
+    initial_attitude: tuple = (0.0, 0.0, 0.0)  # [phi theta psi] (rad)
+    initial_actuators: tuple = (0.0, 0.0, 0.0)  # [delta_r delta_s n] (rad, rad, rpm), for the rate limiter
+    initial_varpi: float = None
+    current: object = current_models.ConstantCurrent()
+    noise: MeasurementNoise = MeasurementNoise()
+    duration: float = 1400.0  # time limit (s)
+    description: str = ""
+
+    def __post_init__(self):
+        if not isinstance(self.path, path.WaypointPath):
+            raise ValueError("path must be a vrpguide.path.WaypointPath")
+        validation.vector(self.initial_velocity, "initial_velocity", 6, ("u", "v", "w", "p", "q", "r"))
+        validation.vector(self.initial_position, "initial_position", 3, ("x", "y", "z"))
+        attitude = validation.vector(self.initial_attitude, "initial_attitude", 3, ("phi", "theta", "psi"))
+        validation.regular_pitch(attitude[1], "initial_attitude[1]")
+        validation.vector(self.initial_actuators, "initial_actuators", 3, ("delta_r", "delta_s", "n"))
+        if self.initial_varpi is not None:
+            validation.scalar(self.initial_varpi, "initial_varpi", unit="m")
+        validation.scalar(self.duration, "duration", low=0.0, low_open=True, unit="s")
+        for name in ("initial_velocity", "initial_position", "initial_attitude", "initial_actuators"):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+
+    def replace(self, **changes):
+        """A copy with some fields changed (checked again)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def steps(self):
+        """Number of periods up to the time limit."""
+        return int(math.ceil(self.duration / self.settings.step - 1e-9))
+
+    def initial_state(self):
+        """The closed-loop state ``[vehicle (12), varpi, z_int (3), segment, actuators (3)]``."""
+        vehicle = np.array([*self.initial_velocity, *self.initial_position, *self.initial_attitude])
+        varpi = self.initial_varpi
+        if varpi is None:
+            rotation = np.array(ca.evalf(kinematics.euler_rotation(*self.initial_attitude)))
+            vrp = np.array(self.initial_position) + rotation @ np.array(self.settings.vrp)
+            start, end = self.path.waypoints[0], self.path.waypoints[1]
+            tangent = (end - start) / np.linalg.norm(end - start)
+            varpi = float(tangent @ (vrp - start))
+        return np.concatenate([vehicle, [varpi, 0.0, 0.0, 0.0, 0.0], self.initial_actuators])
+
+
+# --- TOML -----------------------------------------------------------------------
+_TOP = {"name", "description", "duration", "path", "guidance", "initial", "noise", "current"}
+_PATH = {"waypoints", "acceptance_radius"}
+_GUIDANCE = {f.name for f in dataclasses.fields(parameters.GuidanceSettings)}
+_INITIAL = {"velocity", "position", "attitude", "actuators", "varpi"}
+_NOISE = {f.name for f in dataclasses.fields(MeasurementNoise)}
+
+
+def _check_keys(table, allowed, where, source):
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{source}: {where} must be a table")
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise ScenarioError(f"{source}: {where}: unknown field {unknown[0]!r}; allowed: {', '.join(sorted(allowed))}")
+
+
+def _field(source, where, build):
+    try:
+        return build()
+    except (ValueError, TypeError) as error:
+        raise ScenarioError(f"{source}: {where}: {error}") from error
+
+
+def _current(table, source):
+    kind = table.get("kind", "none")
+    if kind not in CURRENT_KINDS:
+        raise ScenarioError(f"{source}: [current] kind: must be one of {', '.join(CURRENT_KINDS)}, got {kind!r}")
+    model = CURRENT_KINDS[kind]
+    if model is None:
+        _check_keys(table, {"kind"}, "[current]", source)
+        return current_models.ConstantCurrent()
+    fields = {f.name for f in dataclasses.fields(model)}
+    _check_keys(table, fields | {"kind"}, "[current]", source)
+    return _field(source, "[current]", lambda: model(**{k: v for k, v in table.items() if k != "kind"}))
+
+
+def from_dict(data, source="<scenario>"):
+    """A :class:`Scenario` from the parsed TOML ``data``; ``source`` names it in messages."""
+    _check_keys(data, _TOP, "top level", source)
+    for required in ("name", "path"):
+        if required not in data:
+            raise ScenarioError(f"{source}: missing field {required!r}")
+    path_table = data["path"]
+    _check_keys(path_table, _PATH, "[path]", source)
+    if "waypoints" not in path_table or "acceptance_radius" not in path_table:
+        raise ScenarioError(f"{source}: [path] needs waypoints and acceptance_radius")
+    waypoints = _field(
+        source, "[path]", lambda: path.WaypointPath(path_table["waypoints"], path_table["acceptance_radius"])
+    )
+    guidance_table = data.get("guidance", {})
+    _check_keys(guidance_table, _GUIDANCE, "[guidance]", source)
+    settings = _field(source, "[guidance]", lambda: parameters.GuidanceSettings(**guidance_table))
+    initial = data.get("initial", {})
+    _check_keys(initial, _INITIAL, "[initial]", source)
+    noise_table = data.get("noise", {})
+    _check_keys(noise_table, _NOISE, "[noise]", source)
+    noise = _field(source, "[noise]", lambda: MeasurementNoise(**noise_table))
+    current = _current(data.get("current", {}), source)
+    defaults = Scenario.__dataclass_fields__
+    values = {
+        "name": data["name"],
+        "description": data.get("description", ""),
+        "duration": data.get("duration", defaults["duration"].default),
+        "path": waypoints,
+        "settings": settings,
+        "noise": noise,
+        "current": current,
+        "initial_velocity": initial.get("velocity", defaults["initial_velocity"].default),
+        "initial_position": initial.get("position", defaults["initial_position"].default),
+        "initial_attitude": initial.get("attitude", defaults["initial_attitude"].default),
+        "initial_actuators": initial.get("actuators", defaults["initial_actuators"].default),
+        "initial_varpi": initial.get("varpi"),
+    }
+    return _field(source, "scenario", lambda: Scenario(**values))
+
+
+def load(file):
+    """A :class:`Scenario` from a TOML file."""
+    file = pathlib.Path(file)
+    try:
+        data = tomllib.loads(file.read_text())
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError(f"{file}: not valid TOML: {error}") from error
+    return from_dict(data, str(file))
+
+
+def builtin_names():
+    """Names of the built-in scenarios."""
+    folder = importlib.resources.files("vrpguide") / "scenarios"
+    return sorted(p.name[: -len(".toml")] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def builtin(name):
+    """The built-in scenario ``name`` (see :func:`builtin_names`)."""
+    if name not in builtin_names():
+        raise ScenarioError(f"no built-in scenario {name!r}; built-ins: {', '.join(builtin_names())}")
+    resource = importlib.resources.files("vrpguide") / "scenarios" / f"{name}.toml"
+    return from_dict(tomllib.loads(resource.read_text()), f"built-in {name}")
+
+
+def resolve(name_or_file):
+    """A built-in by name, or a TOML file by path."""
+    if name_or_file in builtin_names():
+        return builtin(name_or_file)
+    candidate = pathlib.Path(name_or_file)
+    if candidate.suffix == ".toml" or candidate.exists():
+        if not candidate.is_file():
+            raise ScenarioError(f"{name_or_file}: no such file")
+        return load(candidate)
+    raise ScenarioError(f"{name_or_file!r} is neither a built-in scenario ({', '.join(builtin_names())}) nor a TOML file")

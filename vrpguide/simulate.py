@@ -1,0 +1,221 @@
+"""The thin Python integrator: runs a :class:`~vrpguide.scenario.Scenario` and returns a :class:`Trajectory`.
+
+Fixed-step RK4 (default ``h = 0.05`` s) with the plant under zero-order hold;
+the autopilot samples the noisy measurement at the start of every period
+(see :mod:`vrpguide.closed_loop`).  The time loop runs in compiled code
+(``vrpguide_simulate`` of the generated driver) in chunks; Python only
+prepares the per-step inputs, hands preallocated arrays to the loop and
+assembles the record.  Where no C compiler exists the same step Function
+runs in the CasADi virtual machine (``backend="vm"``), step for step like the
+compiled loop.
+
+Per-step inputs are drawn up front from the run's seed: the measurement noise
+and the current from two independent streams of ``SeedSequence(seed)``, so a
+seed gives the same run, bit for bit, whatever else runs beside it.
+
+A run ends when the VRP enters the last waypoint's sphere of acceptance, at
+the scenario's time limit, when ``|eps|`` exceeds the divergence limit, or at
+the first non-finite value; the status says which, naming the step and the
+quantity.  The arrays of a non-finite run stop before the offending step: a
+trajectory never holds NaN.
+"""
+
+import functools
+import sys
+import time
+
+import numpy as np
+
+from vrpguide import autopilot, closed_loop, compiled, parameters, registry, remus100, trajectory
+
+BACKENDS = ("auto", "compiled", "vm")
+CHUNK = 4000  # periods per call of the compiled loop (progress granularity)
+
+
+class VirtualMachineEngine:
+    """The closed-loop step in the CasADi virtual machine, run exactly like the compiled driver."""
+
+    def __init__(self, function):
+        self.function = function
+        self.state_size = function.nnz_in(0)
+        self.input_size = function.nnz_in(1)
+        self.log_size = function.nnz_out(1)
+
+    def workspace(self):
+        buffer, evaluate = self.function.buffer()
+        arrays = [np.zeros(self.function.nnz_in(k)) for k in range(3)] + [np.zeros(self.state_size), np.zeros(self.log_size)]
+        for k in range(3):
+            buffer.set_arg(k, memoryview(arrays[k]))
+        buffer.set_res(0, memoryview(arrays[3]))
+        buffer.set_res(1, memoryview(arrays[4]))
+        return buffer, evaluate, arrays
+
+    def run(self, x, inputs, p, states, log, workspace):
+        _, evaluate, (x_in, u_in, p_in, x_out, row) = workspace
+        p_in[:] = p
+        for k in range(inputs.shape[0]):
+            if states is not None:
+                states[k] = x
+            x_in[:] = x
+            u_in[:] = inputs[k]
+            evaluate()
+            log[k] = row
+            bad = np.flatnonzero(~np.isfinite(row))
+            if bad.size:
+                return k + 1, trajectory_status("non_finite"), self.state_size + int(bad[0])
+            bad = np.flatnonzero(~np.isfinite(x_out))
+            if bad.size:
+                return k + 1, trajectory_status("non_finite"), int(bad[0])
+            x[:] = x_out
+            if row[0] != 0:
+                return k + 1, int(row[0]), -1
+        return inputs.shape[0], 0, -1
+
+
+def trajectory_status(text):
+    """The numeric status of a status text of :data:`vrpguide.trajectory.STATUS_TEXT`."""
+    return {v: k for k, v in trajectory.STATUS_TEXT.items()}[text]
+
+
+@functools.cache
+def engine(backend="auto"):
+    """The engine for ``backend``: ``"compiled"``, ``"vm"``, or ``"auto"`` (compiled where a compiler exists)."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend in ("auto", "compiled"):
+        library = compiled.default_library()
+        if library is not None:
+            return library.driver
+        if backend == "compiled":
+            raise RuntimeError("backend 'compiled' needs a C compiler (install gcc or set CC)")
+    return VirtualMachineEngine(registry.functions()[registry.STEP])
+
+
+def exogenous_inputs(scenario, seed, steps=None):
+    """The per-step inputs ``[position noise, attitude noise, current]`` of a run, ``(steps, 9)``."""
+    steps = scenario.steps if steps is None else steps
+    noise_stream, current_stream = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+    inputs = np.empty((steps, closed_loop.INPUT_SIZE))
+    inputs[:, 0:3] = noise_stream.normal(0.0, 1.0, (steps, 3)) * scenario.noise.position_std
+    inputs[:, 3:6] = noise_stream.normal(0.0, 1.0, (steps, 3)) * scenario.noise.attitude_std
+    inputs[:, 6:9] = scenario.current.series(steps, scenario.settings.step, current_stream)
+    return inputs
+
+
+def quantity_names():
+    """Names of the closed-loop state entries followed by the log entries (for status messages)."""
+    names = [f"state {label}" for label in remus100.STATE_LABELS[remus100.EULER]]
+    names += [f"state {label}" for label in autopilot.CONTROLLER_STATE]
+    names += [f"state applied {label}" for label in remus100.INPUT_NAMES]
+    for name, size in closed_loop.LOG:
+        if name == "autopilot":
+            for sub, sub_size in autopilot.LOG:
+                names += [f"autopilot {sub}[{k}]" for k in range(sub_size)]
+        else:
+            names += [f"{name}[{k}]" if size > 1 else name for k in range(size)]
+    return names
+
+
+class Workspace:
+    """Preallocated arrays for runs of up to ``steps`` periods (reused across runs by one thread)."""
+
+    def __init__(self, runner, steps):
+        self.runner = runner
+        self.states = np.zeros((steps, runner.state_size))
+        self.log = np.zeros((steps, runner.log_size))
+        self.buffers = runner.workspace()
+
+
+def run_periods(scenario, seed, workspace, progress=None, inputs=None, p=None):
+    """Run ``scenario`` into ``workspace``; returns ``(steps, status, bad_index, final state, inputs)``."""
+    inputs = exogenous_inputs(scenario, seed) if inputs is None else inputs
+    layout = parameters.ParameterLayout()
+    p = scenario.settings.pack(scenario.path, layout) if p is None else p
+    x = scenario.initial_state()
+    total, status, bad = 0, 0, -1
+    steps = inputs.shape[0]
+    while total < steps and status == 0:
+        stop = min(total + CHUNK, steps)
+        done, status, bad = workspace.runner.run(
+            x, inputs[total:stop], p, workspace.states[total:stop], workspace.log[total:stop], workspace.buffers
+        )
+        total += done
+        if progress is not None:
+            progress.update(done)
+    return total, status, bad, x, inputs
+
+
+def simulate(scenario, seed=0, backend="auto", progress=False):
+    """Run ``scenario`` once with the per-step inputs of ``seed``; returns a :class:`~vrpguide.trajectory.Trajectory`.
+
+    ``progress=True`` shows a progress bar on a terminal (quiet otherwise).
+    """
+    runner = engine(backend)
+    workspace = Workspace(runner, scenario.steps)
+    bar = _progress_bar(scenario.steps, scenario.name) if progress else None
+    start = time.perf_counter()
+    try:
+        steps, status, bad, final, inputs = run_periods(scenario, seed, workspace, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - start
+    return make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs, wall)
+
+
+def _progress_bar(total, name):
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=name, unit="step", disable=not sys.stderr.isatty(), leave=False)
+
+
+def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs, wall):
+    """Assemble the :class:`Trajectory` from the arrays a run filled."""
+    h = scenario.settings.step
+    text = trajectory.STATUS_TEXT[status]
+    kept = steps - 1 if text == "non_finite" else steps
+    log = workspace.log[:kept]
+    states = workspace.states[:kept]
+    top = closed_loop.log_slices()
+    sub = closed_loop.log_slices(autopilot.LOG)
+    pilot = log[:, top["autopilot"]]
+    if text == "complete":
+        detail = f"the VRP entered the sphere of acceptance of the last waypoint at step {steps - 1} (t = {(steps - 1) * h:.2f} s)"
+    elif text == "time_limit":
+        detail = f"time limit of {scenario.duration} s reached after {steps} steps"
+    elif text == "diverged":
+        size = float(np.linalg.norm(workspace.log[steps - 1, top["errors"]]))
+        detail = (
+            f"diverged at step {steps - 1} (t = {(steps - 1) * h:.2f} s): |eps| = {size:.4g} m exceeds "
+            f"divergence_limit = {scenario.settings.divergence_limit} m"
+        )
+    else:
+        detail = f"non-finite {quantity_names()[bad]} at step {steps - 1} (t = {(steps - 1) * h:.2f} s); the run stopped there"
+    final_vehicle = final[:12].copy() if text != "non_finite" else states[-1, :12].copy() if kept else final[:12].copy()
+    return trajectory.Trajectory(
+        scenario=scenario.name,
+        seed=int(seed),
+        step=h,
+        time=np.arange(kept) * h,
+        state=states[:, :12].copy(),
+        final_state=final_vehicle,
+        varpi=states[:, 12].copy(),
+        integral=states[:, 13:16].copy(),
+        segment=states[:, 16].astype(int),
+        vrp=log[:, top["vrp_position"]].copy(),
+        particle=log[:, top["particle_position"]].copy(),
+        errors=log[:, top["errors"]].copy(),
+        measured_errors=pilot[:, sub["errors"]].copy(),
+        lyapunov=log[:, top["lyapunov"]].copy(),
+        velocity_command=pilot[:, sub["velocity_command"]].copy(),
+        force_command=pilot[:, sub["force_command"]].copy(),
+        commanded=log[:, top["commanded"]].copy(),
+        applied=log[:, top["applied"]].copy(),
+        saturated=pilot[:, sub["saturated"]] > 0.5,
+        path_angles=pilot[:, sub["path_angles"]].copy(),
+        speed=log[:, top["speed"]].copy(),
+        current=inputs[:kept, 6:9].copy(),
+        status=text,
+        status_detail=detail,
+        wall_s=wall,
+    )
