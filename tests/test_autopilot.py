@@ -31,7 +31,7 @@ def test_particle_advances_and_no_switch_outside_the_sphere(pilot):
 
 
 def test_switch_places_the_particle_at_the_projection_of_the_vrp(pilot):
-    settings = parameters.GuidanceSettings(k_i=(0.01, 0.01, 0.01))
+    settings = parameters.GuidanceSettings(k_i=(0.002, 0.01, 0.02))
     vrp_x = settings.vrp[0]
     measurement = _measurement([100.0 - vrp_x - 2.0, 1.5, -0.5])  # VRP at (98, 1.5, -0.5): inside R = 5
     integral = np.array([0.3, -0.2, 0.1])
@@ -42,12 +42,13 @@ def test_switch_places_the_particle_at_the_projection_of_the_vrp(pilot):
     errors = log_after[SLICES["errors"]]
     assert errors[0] == pytest.approx(0.0, abs=1e-12)  # along-track error zero just after the switch
     assert np.linalg.norm(errors) <= 5.0
-    # The integral keeps its NED meaning: R_new z_new = R_old z_old (norm preserved).
+    # The integral action keeps its NED meaning: R_new K_i z_new = R_old K_i z_old.
     r_old = np.array(path.path_frame(*WAYPOINTS.segment_angles(0)))
     r_new = np.array(path.path_frame(*WAYPOINTS.segment_angles(1)))
     frozen = log[SLICES["saturated"]][list(autopilot.INTEGRAL_ACTUATOR)]
     integral_next = integral + settings.step * log[SLICES["errors"]] * (1 - frozen)
-    np.testing.assert_allclose(r_new @ x_next[1:4], r_old @ integral_next, atol=1e-12)
+    k_i = np.array(settings.k_i)
+    np.testing.assert_allclose(r_new @ (k_i * x_next[1:4]), r_old @ (k_i * integral_next), atol=1e-12)
 
 
 def test_last_waypoint_completes_the_path(pilot):

@@ -70,9 +70,12 @@ def test_waypoint_path_lengths():
     np.testing.assert_allclose(wp.segment_lengths, [5.0, 13.0])
     assert wp.length == pytest.approx(18.0)
     assert wp.count == 3
-    np.testing.assert_allclose(wp.padded(4), [0, 0, 0, 3, 4, 0, 3, 16, 5, 0, 0, 0])
+    table = wp.segment_table(4).reshape(4, 9)
+    np.testing.assert_allclose(table[0], [0, 0, 0, 3, 4, 0, 3, 16, 5])
+    np.testing.assert_allclose(table[1], [3, 4, 0, 3, 16, 5, 3, 28, 10])  # last segment: its extension
+    np.testing.assert_allclose(table[2:], 0.0)
     with pytest.raises(ValueError, match="at most 2 waypoints"):
-        wp.padded(2)
+        wp.segment_table(2)
 
 
 def test_waypoint_path_is_immutable():
@@ -100,12 +103,14 @@ def test_bad_waypoints_are_rejected(waypoints, radius, message):
         path.WaypointPath(waypoints, radius)
 
 
-def test_select_picks_a_row_and_zeros_outside():
-    table = ca.DM(np.arange(12.0))
+def test_segment_lookup_returns_rows_exactly(rng):
+    wp = path.WaypointPath(np.cumsum(rng.uniform(1, 30, size=(6, 3)), axis=0), 0.5)
+    table = wp.segment_table(8)
     k = ca.SX.sym("k")
-    f = ca.Function("sel", [k], [path.select(table, k, 4)])
-    np.testing.assert_array_equal(np.array(f(2)).ravel(), [6, 7, 8])
-    np.testing.assert_array_equal(np.array(f(7)).ravel(), [0, 0, 0])
-    g = ca.Function("sel", [k], [path.select(table, k, 4, 1)])
-    np.testing.assert_array_equal(np.array(g(1)).ravel(), [6, 7, 8])
-    np.testing.assert_array_equal(np.array(g(3)).ravel(), [0, 0, 0])
+    f = ca.Function("lookup", [k], list(path.waypoint_segment(k, ca.DM(table), 8)))
+    for segment in range(wp.count - 1):
+        start, end, after = (np.array(v).ravel() for v in f(segment))
+        np.testing.assert_array_equal(start, wp.waypoints[segment])  # bit for bit
+        np.testing.assert_array_equal(end, wp.waypoints[segment + 1])
+        expected = wp.waypoints[segment + 2] if segment + 2 < wp.count else 2 * wp.waypoints[-1] - wp.waypoints[-2]
+        np.testing.assert_array_equal(after, expected)

@@ -78,7 +78,7 @@ def autopilot_function(
     limit = values["integral_limit"]
     integral_next = ca.fmin(ca.fmax(integral + step * g["errors"] * (1 - frozen), -limit), limit)
     varpi_next = varpi + step * g["varpi_rate"]
-    _, end, after = path.waypoint_segment(segment, values["waypoint_count"], values["waypoints"], layout.max_waypoints)
+    _, end, after = path.waypoint_segment(segment, values["segments"], layout.max_waypoints)
     offset = g["vrp_position"] - end
     inside = ca.dot(offset, offset) <= values["acceptance_radius"] ** 2
     last = segment + 2 >= values["waypoint_count"]
@@ -86,7 +86,12 @@ def autopilot_function(
     next_chi, next_nu = path.path_angles(after - end)
     next_rotation = path.path_frame(next_chi, next_nu)
     old_rotation = path.path_frame(g["path_angles"][0], g["path_angles"][1])
-    rotated = next_rotation.T @ (old_rotation @ integral_next)
+    # The NED velocity correction K_i z_int carries over a switch (see vrpguide.path).
+    turn = next_rotation.T @ old_rotation
+    k_i = values["k_i"]
+    correction = turn @ (k_i * integral_next)
+    rotated_integral = turn @ integral_next
+    rotated = ca.if_else(k_i > 0, correction / ca.if_else(k_i > 0, k_i, 1.0), rotated_integral)
     x_next = ca.vertcat(
         ca.if_else(switch, ca.dot(next_rotation[:, 0], offset), varpi_next),
         ca.if_else(switch, rotated, integral_next),

@@ -142,7 +142,7 @@ def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
     p = layout.symbol()
     values = layout.split(p)
     nu, pose, varpi, integral, segment = x[0:6], x[6:12], x[12], x[13:16], x[16]
-    start, end, _ = path.waypoint_segment(segment, values["waypoint_count"], values["waypoints"], layout.max_waypoints)
+    start, end, _ = path.waypoint_segment(segment, values["segments"], layout.max_waypoints)
     law = guidance_law(
         pose,
         varpi,

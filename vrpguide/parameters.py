@@ -13,7 +13,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from vrpguide import validation
+from vrpguide import path, validation
 
 DEFAULT_MAX_WAYPOINTS = 32
 
@@ -42,7 +42,7 @@ def _fields(max_waypoints):
         Field("rate_limits", 3, "rad/s, rad/s, rpm/s", "actuator rate limits [delta_r, delta_s, n] (inf: none)"),
         Field("divergence_limit", 1, "m", "a run stops as diverged when |eps| exceeds this"),
         Field("waypoint_count", 1, "-", "number of waypoints in use"),
-        Field("waypoints", 3 * max_waypoints, "m", "NED waypoints, row by row, zero-padded"),
+        Field("segments", path.SEGMENT_ROW * max_waypoints, "m", "segment table of the NED waypoints (see path)"),
     )
 
 
@@ -87,8 +87,8 @@ class GuidanceSettings:
     """
 
     vrp: tuple = (1.5, 0.0, 0.0)  # E (m, BODY): 1.5 m ahead of the origin, 0.7 m ahead of the bow
-    inner_gains: tuple = (0.5, 1.0, 1.0, 1.0, 2.0, 2.0)  # K diagonal (1/s); only u, q, r act
-    k_p: tuple = (0.1, 0.25, 0.25)  # K_p diagonal (1/s)
+    inner_gains: tuple = (1.0, 1.0, 1.0, 1.0, 2.0, 2.0)  # K diagonal (1/s); only u, q, r act
+    k_p: tuple = (0.2, 0.3, 0.3)  # K_p diagonal (1/s)
     k_i: tuple = (0.0, 0.0, 0.0)  # K_i diagonal (1/s^2)
     particle_speed: float = 2.0  # u_p (m/s), the paper's 2.0 m/s
     tracking_gain: float = 0.0  # k_x (1/s); 0: path following (eq. 27)
@@ -139,7 +139,7 @@ class GuidanceSettings:
             "rate_limits": self.rate_limits,
             "divergence_limit": self.divergence_limit,
             "waypoint_count": waypoint_path.count,
-            "waypoints": waypoint_path.padded(layout.max_waypoints),
+            "segments": waypoint_path.segment_table(layout.max_waypoints),
         }
         p = np.empty(layout.size)
         for name, s in layout.offsets().items():

@@ -17,9 +17,10 @@ Waypoint switching (eq. 30) and the rule for ``varpi`` at a switch:
   segment's line, ``varpi = t_{k+1}^T (p - w_{k+1})``: the along-track error
   is zero just after the switch, the cross- and vertical-track errors are the
   VRP's distance to the new line (at most ``R``), and ``varpi`` lies in
-  ``[-R, R]``.  The integral state is re-expressed in the new path frame,
-  ``z_int <- R_p,new^T R_p,old z_int``, so the NED disturbance estimate it holds
-  carries over (exact for an isotropic ``K_i``).
+  ``[-R, R]``.  The integral action keeps its NED meaning: the velocity
+  correction ``K_i z_int`` (path frame) is re-expressed in the new path frame,
+  ``K_i z_int <- R_p,new^T R_p,old K_i z_int``, on every axis with ``k_i > 0``
+  (an axis with ``k_i = 0`` rotates ``z_int`` itself, which is then unused).
 * When the VRP enters the sphere of the last waypoint the path is complete and
   a simulation ends there.
 """
@@ -153,33 +154,32 @@ def helix_position(radius, climb_per_radian, centre=(0.0, 0.0, 0.0)):
     )
 
 
-def select(table, index, count, offset=0):
-    """Row ``index + offset`` of ``table`` (``count`` rows of 3, flattened) for a symbolic integer-valued ``index``.
+SEGMENT_ROW = 9  # per segment k: waypoint k, waypoint k + 1, and the waypoint after (or the extension)
 
-    Evaluates ``sum_k [index == k] table_(k + offset)``, so that selections with
-    different offsets share the ``count`` comparisons; a row outside the table
-    gives zeros.
+
+def segment_lookup(max_waypoints):
+    """``casadi.Function`` ``(segment, table) -> row``: row ``segment`` of a segment table (``SEGMENT_ROW`` wide).
+
+    A linear interpolant over the grid ``0 .. max_waypoints - 1`` with the
+    table as a parameter and the O(1) ``exact`` lookup of an equidistant grid:
+    at an integer index the weight of the next row is exactly zero, so the
+    row comes back exactly, in a few operations instead of a sum over every
+    waypoint.  The active segment never reaches the last grid point.
     """
-    total = ca.SX.zeros(3)
-    for k in range(max(count - offset, 0)):
-        row = k + offset
-        total += ca.if_else(index == k, table[3 * row : 3 * row + 3], ca.SX.zeros(3))
-    return total
+    return ca.interpolant(
+        "vrpguide_segment_lookup", "linear", [list(range(max_waypoints))], SEGMENT_ROW, {"lookup_mode": ["exact"]}
+    )
 
 
-def waypoint_segment(segment, waypoint_count, table, max_waypoints):
-    """``(start, end, after)``: the waypoints of the active segment and the one after ``end`` (NED).
+def waypoint_segment(segment, table, max_waypoints):
+    """``(start, end, after)`` of the active segment ``k`` (from waypoint ``k`` to ``k + 1``), NED.
 
-    ``segment`` is the symbolic index ``k`` of the active segment (waypoint
-    ``k`` to ``k + 1``); ``table`` the flattened, zero-padded waypoints.
-    ``after`` continues the path past ``end``; when ``end`` is the last
-    waypoint it is the extension of the active segment, so that next-segment
-    quantities stay finite (and unused).
+    ``table`` is :meth:`WaypointPath.segment_table`.  ``after`` continues the
+    path past ``end``: the next waypoint, or, on the last segment, the
+    extension ``2 end - start`` (so next-segment quantities stay finite and unused).
     """
-    start = select(table, segment, max_waypoints)
-    end = select(table, segment, max_waypoints, 1)
-    after = ca.if_else(segment + 2 < waypoint_count, select(table, segment, max_waypoints, 2), 2 * end - start)
-    return start, end, after
+    row = segment_lookup(max_waypoints)(segment, table)
+    return row[0:3], row[3:6], row[6:9]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -255,13 +255,20 @@ class WaypointPath:
         step = self.waypoints[k + 1] - self.waypoints[k]
         return float(np.arctan2(step[1], step[0])), float(np.arctan2(-step[2], np.hypot(step[0], step[1])))
 
-    def padded(self, max_waypoints):
-        """The waypoints flattened and zero-padded to ``max_waypoints`` rows (for a parameter vector)."""
+    def segment_table(self, max_waypoints):
+        """The flattened segment table of the parameter vector: row ``k`` is ``[w_k, w_k+1, w_k+2]``.
+
+        On the last segment the third waypoint is the extension ``2 w_k+1 - w_k``;
+        rows past the last segment are zero.  ``max_waypoints`` rows.
+        """
         if self.count > max_waypoints:
             raise ValueError(
                 f"waypoints must hold at most {max_waypoints} waypoints for this compiled library, got {self.count}; "
                 "build a library with a larger max_waypoints"
             )
-        table = np.zeros((max_waypoints, 3))
-        table[: self.count] = self.waypoints
+        table = np.zeros((max_waypoints, SEGMENT_ROW))
+        w = self.waypoints
+        for k in range(self.count - 1):
+            after = w[k + 2] if k + 2 < self.count else 2 * w[k + 1] - w[k]
+            table[k] = np.concatenate([w[k], w[k + 1], after])
         return table.ravel()

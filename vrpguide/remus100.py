@@ -290,7 +290,12 @@ def current_velocity(current, psi):
     rotated by the yaw angle ``psi`` only; ``w_c`` is added to BODY heave.
     """
     speed, direction, heave = current[0], current[1], current[2]
-    return ca.vertcat(speed * ca.cos(direction - psi), speed * ca.sin(direction - psi), heave, 0, 0, 0)
+    # cos(beta - psi), sin(beta - psi) by the difference formulas: cos(psi), sin(psi) are shared
+    # with the rotation matrix and cos(beta), sin(beta) with the other stages of an integrator step.
+    cos_b, sin_b, cos_p, sin_p = ca.cos(direction), ca.sin(direction), ca.cos(psi), ca.sin(psi)
+    return ca.vertcat(
+        speed * (cos_b * cos_p + sin_b * sin_p), speed * (sin_b * cos_p - cos_b * sin_p), heave, 0, 0, 0
+    )
 
 
 def rigid_body_coriolis(omega, params=DEFAULT_PARAMETERS):
@@ -348,6 +353,12 @@ def lift_drag_force(nu_r, params=DEFAULT_PARAMETERS):
     aspect = span**2 / area
     lift_slope = math.pi * aspect / (1 + math.sqrt(1 + (aspect / 2) ** 2))
     alpha = ca.atan2(nu_r[2], nu_r[0])
+    # cos(alpha), sin(alpha) from the velocity itself (atan2(0, 0) = 0 gives cos = 1, sin = 0).
+    in_plane = ca.sqrt(nu_r[0] ** 2 + nu_r[2] ** 2)
+    moving = in_plane > 0
+    safe = ca.if_else(moving, in_plane, 1.0)
+    cos_alpha = ca.if_else(moving, nu_r[0] / safe, 1.0)
+    sin_alpha = nu_r[2] / safe
     lift_coefficient = lift_slope * alpha
     drag_coefficient = params.zero_lift_drag_coefficient + lift_coefficient**2 / (
         math.pi * params.oswald_efficiency * aspect
@@ -355,14 +366,7 @@ def lift_drag_force(nu_r, params=DEFAULT_PARAMETERS):
     dynamic = 0.5 * params.rho * (nu_r[0] ** 2 + nu_r[1] ** 2 + nu_r[2] ** 2) * area
     drag = dynamic * drag_coefficient
     lift = dynamic * lift_coefficient
-    return ca.vertcat(
-        -ca.cos(alpha) * drag + ca.sin(alpha) * lift,
-        0,
-        -ca.sin(alpha) * drag - ca.cos(alpha) * lift,
-        0,
-        0,
-        0,
-    )
+    return ca.vertcat(-cos_alpha * drag + sin_alpha * lift, 0, -sin_alpha * drag - cos_alpha * lift, 0, 0, 0)
 
 
 def cylinder_drag_table(params=DEFAULT_PARAMETERS):

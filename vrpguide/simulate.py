@@ -95,9 +95,10 @@ def exogenous_inputs(scenario, seed, steps=None):
     """The per-step inputs ``[position noise, attitude noise, current]`` of a run, ``(steps, 9)``."""
     steps = scenario.steps if steps is None else steps
     noise_stream, current_stream = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
-    inputs = np.empty((steps, closed_loop.INPUT_SIZE))
-    inputs[:, 0:3] = noise_stream.normal(0.0, 1.0, (steps, 3)) * scenario.noise.position_std
-    inputs[:, 3:6] = noise_stream.normal(0.0, 1.0, (steps, 3)) * scenario.noise.attitude_std
+    inputs = np.zeros((steps, closed_loop.INPUT_SIZE))
+    for columns, std in ((slice(0, 3), scenario.noise.position_std), (slice(3, 6), scenario.noise.attitude_std)):
+        if std > 0:  # no draws for noise-free runs: the current stream is independent anyway
+            inputs[:, columns] = noise_stream.normal(0.0, std, (steps, 3))
     inputs[:, 6:9] = scenario.current.series(steps, scenario.settings.step, current_stream)
     return inputs
 
@@ -169,8 +170,13 @@ def _progress_bar(total, name):
     return tqdm(total=total, desc=name, unit="step", disable=not sys.stderr.isatty(), leave=False)
 
 
-def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs, wall):
-    """Assemble the :class:`Trajectory` from the arrays a run filled."""
+def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs, wall, copy=True):
+    """Assemble the :class:`Trajectory` from the arrays a run filled.
+
+    ``copy=False`` makes a record of views into the workspace, valid only until
+    the workspace runs again (the batch runner computes metrics from it).
+    """
+    own = np.array if copy else np.asarray
     h = scenario.settings.step
     text = trajectory.STATUS_TEXT[status]
     kept = steps - 1 if text == "non_finite" else steps
@@ -191,30 +197,30 @@ def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs
         )
     else:
         detail = f"non-finite {quantity_names()[bad]} at step {steps - 1} (t = {(steps - 1) * h:.2f} s); the run stopped there"
-    final_vehicle = final[:12].copy() if text != "non_finite" else states[-1, :12].copy() if kept else final[:12].copy()
+    final_vehicle = (final[:12] if text != "non_finite" or not kept else states[-1, :12]).copy()
     return trajectory.Trajectory(
         scenario=scenario.name,
         seed=int(seed),
         step=h,
         time=np.arange(kept) * h,
-        state=states[:, :12].copy(),
+        state=own(states[:, :12]),
         final_state=final_vehicle,
-        varpi=states[:, 12].copy(),
-        integral=states[:, 13:16].copy(),
+        varpi=own(states[:, 12]),
+        integral=own(states[:, 13:16]),
         segment=states[:, 16].astype(int),
-        vrp=log[:, top["vrp_position"]].copy(),
-        particle=log[:, top["particle_position"]].copy(),
-        errors=log[:, top["errors"]].copy(),
-        measured_errors=pilot[:, sub["errors"]].copy(),
-        lyapunov=log[:, top["lyapunov"]].copy(),
-        velocity_command=pilot[:, sub["velocity_command"]].copy(),
-        force_command=pilot[:, sub["force_command"]].copy(),
-        commanded=log[:, top["commanded"]].copy(),
-        applied=log[:, top["applied"]].copy(),
+        vrp=own(log[:, top["vrp_position"]]),
+        particle=own(log[:, top["particle_position"]]),
+        errors=own(log[:, top["errors"]]),
+        measured_errors=own(pilot[:, sub["errors"]]),
+        lyapunov=own(log[:, top["lyapunov"]]),
+        velocity_command=own(pilot[:, sub["velocity_command"]]),
+        force_command=own(pilot[:, sub["force_command"]]),
+        commanded=own(log[:, top["commanded"]]),
+        applied=own(log[:, top["applied"]]),
         saturated=pilot[:, sub["saturated"]] > 0.5,
-        path_angles=pilot[:, sub["path_angles"]].copy(),
-        speed=log[:, top["speed"]].copy(),
-        current=inputs[:kept, 6:9].copy(),
+        path_angles=own(pilot[:, sub["path_angles"]]),
+        speed=own(log[:, top["speed"]]),
+        current=own(inputs[:kept, 6:9]),
         status=text,
         status_detail=detail,
         wall_s=wall,
