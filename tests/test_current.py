@@ -1,0 +1,59 @@
+"""Current models against literal loops and their stationary statistics."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vrpguide import current
+
+
+def test_first_order_recursion_equals_the_loop(rng):
+    inputs = rng.normal(size=5000)
+    factor = math.exp(-0.05 / 20.0)
+    expected, y = np.empty_like(inputs), 0.7
+    for k, value in enumerate(inputs):
+        y = factor * y + value
+        expected[k] = y
+    np.testing.assert_allclose(current.first_order_recursion(factor, inputs, 0.7), expected, rtol=1e-12, atol=1e-12)
+
+
+def test_mss_profile_equals_a_literal_port_of_its_loop():
+    """SIMremus100.m: V_c and beta_c updated each step, then white noise added."""
+    steps, h = 24000, 0.05
+    series = current.MssCurrentProfile().series(steps, h, np.random.default_rng(5))
+    noise = np.random.default_rng(5).standard_normal((2, steps))
+    speed, direction = 0.5, math.radians(150)
+    for k in range(steps):
+        t = k * h
+        speed = math.exp(-h * 0.05) * speed + (1 - math.exp(-h * 0.05)) * 0.65 if t > 800 else 0.5
+        direction = (
+            math.exp(-h * 0.1) * direction + (1 - math.exp(-h * 0.1)) * math.radians(160) if t > 500 else math.radians(150)
+        )
+        direction += noise[1, k] / 1000
+        speed += 0.002 * noise[0, k]
+        assert series[k, 0] == pytest.approx(speed, abs=1e-12)
+        assert series[k, 1] == pytest.approx(direction, abs=1e-12)
+    assert np.all(series[:, 2] == 0.1)
+    assert series[-1, 0] == pytest.approx(0.65, abs=0.02)
+
+
+def test_gauss_markov_statistics():
+    model = current.GaussMarkovCurrent(speed=0.5, direction=1.0, speed_std=0.05, direction_std=0.1, time_constant=10.0)
+    series = model.series(400000, 0.05, np.random.default_rng(3))
+    assert series[:, 0].mean() == pytest.approx(0.5, abs=0.01)
+    assert series[:, 0].std() == pytest.approx(0.05, rel=0.1)
+    assert series[:, 1].std() == pytest.approx(0.1, rel=0.1)
+    lag = int(10.0 / 0.05)  # correlation exp(-1) after one time constant
+    centred = series[:, 1] - series[:, 1].mean()
+    correlation = np.mean(centred[:-lag] * centred[lag:]) / centred.var()
+    assert correlation == pytest.approx(math.exp(-1), abs=0.07)
+    assert np.all(series[:, 0] >= 0)
+
+
+def test_constant_current_and_checks():
+    np.testing.assert_array_equal(current.ConstantCurrent(0.2, 0.5, 0.1).series(3, 0.05, None), [[0.2, 0.5, 0.1]] * 3)
+    with pytest.raises(ValueError, match="current speed must be a finite number >= 0"):
+        current.ConstantCurrent(-0.1)
+    with pytest.raises(ValueError, match="time_constant must be a finite number > 0"):
+        current.GaussMarkovCurrent(time_constant=0.0)

@@ -1,0 +1,60 @@
+"""A plain (non-editable) install works on its own: the wheel carries generated/, scenarios and the templates."""
+
+import os
+import pathlib
+import subprocess
+import sys
+import zipfile
+
+import pytest
+
+from vrpguide import compiled
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+SCRIPT = """
+import sys
+sys.path.insert(0, sys.argv[1])
+import vrpguide
+from vrpguide import compiled, scenario, simulate
+assert vrpguide.__file__.startswith(sys.argv[1]), vrpguide.__file__
+assert compiled._source_checkout() is None
+run = simulate.simulate(scenario.builtin("paper-ideal").replace(duration=5.0), backend=sys.argv[2])
+assert run.status == "time_limit" and run.steps == 100, run.status_detail
+print("ok", compiled.build_directory())
+"""
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("install")
+    wheels, site = folder / "wheels", folder / "site"
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(ROOT)],
+                   check=True, capture_output=True)
+    wheel = next(wheels.glob("vrpguide-*.whl"))
+    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(site), str(wheel)],
+                   check=True, capture_output=True)
+    return folder, wheel, site
+
+
+def test_wheel_contents(installed):
+    _, wheel, _ = installed
+    names = zipfile.ZipFile(wheel).namelist()
+    generated = {p.name for p in (ROOT / "generated").glob("*.[ch]")}
+    assert {f"vrpguide/generated/{n}" for n in generated} <= set(names)
+    assert {"vrpguide/scenarios/paper-current.toml", "vrpguide/templates/driver.c"} <= set(names)
+    assert not any(n.startswith(("codegen/", "tests/")) for n in names)
+
+
+@pytest.mark.parametrize("backend", ["compiled", "vm"])
+def test_installed_package_simulates(installed, backend):
+    if backend == "compiled" and compiled.find_compiler() is None:
+        pytest.skip("no C compiler")
+    folder, _, site = installed
+    env = dict(os.environ, VRPGUIDE_BUILD_DIR=str(folder / "cache"))
+    result = subprocess.run([sys.executable, "-c", SCRIPT, str(site), backend], cwd=folder, env=env,
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith("ok")
+    if backend == "compiled":
+        assert list((folder / "cache").glob("libvrpguide-*.so"))

@@ -1,0 +1,108 @@
+"""Scenarios: the built-ins, TOML files, and invalid files with messages that name the field."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vrpguide import current, scenario
+
+VALID = """
+name = "custom"
+duration = 30.0
+[path]
+waypoints = [[0.0, 0.0, 0.0], [100.0, 0.0, 5.0], [200.0, 50.0, 5.0]]
+acceptance_radius = 4.0
+[guidance]
+vrp = [2.0, 0.0, 0.0]
+k_i = [0.01, 0.02, 0.02]
+rate_limits = [inf, inf, inf]
+[initial]
+velocity = [1.5, 0, 0, 0, 0, 0]
+[noise]
+position_std = 0.0
+[current]
+kind = "constant"
+speed = 0.3
+direction = 1.0
+"""
+
+
+def test_builtins():
+    assert scenario.builtin_names() == ["mss-remus100", "paper-current", "paper-ideal"]
+    ideal, with_current, mss = (scenario.builtin(n) for n in ("paper-ideal", "paper-current", "mss-remus100"))
+    assert ideal.initial_position == (0.0, 2.0, 0.0) and ideal.settings.k_i == (0.0, 0.0, 0.0)
+    assert ideal.settings.particle_speed == 2.0 and ideal.noise.position_std == 0.1 and ideal.noise.attitude_std == 0.01
+    assert isinstance(with_current.current, current.GaussMarkovCurrent)
+    assert with_current.current.speed == 0.5 and with_current.current.direction == pytest.approx(math.pi / 2)
+    assert all(k > 0 for k in with_current.settings.k_i)
+    assert isinstance(mss.current, current.MssCurrentProfile) and mss.noise.position_std == 0.0
+    np.testing.assert_array_equal(mss.path.waypoints[:, 0], [0, -20, -100, 0, 200, 200, 400])
+    np.testing.assert_array_equal(mss.path.waypoints[:, 1], [0, 200, 600, 950, 1300, 1800, 2200])
+    np.testing.assert_array_equal(mss.path.waypoints[:, 2], [0, 10, 100, 100, 50, 50, 50])
+    assert mss.initial_attitude[2] == pytest.approx(math.atan2(200, -20))
+    # The paper-ideal path has a steep 0 -> 50 m descent early on and several turns.
+    depths = ideal.path.waypoints[:, 2]
+    assert depths[0] == 0 and depths[2] == 50 and ideal.path.segment_lengths[:2].sum() / 2.0 < 160
+
+
+def test_toml_file(tmp_path):
+    file = tmp_path / "custom.toml"
+    file.write_text(VALID)
+    case = scenario.resolve(str(file))
+    assert case.name == "custom" and case.duration == 30.0 and case.steps == 600
+    assert case.settings.vrp == (2.0, 0.0, 0.0) and case.settings.rate_limits == (math.inf,) * 3
+    assert case.current == current.ConstantCurrent(0.3, 1.0, 0.0)
+    assert case.noise.position_std == 0.0 and case.noise.attitude_std == 0.01
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (("acceptance_radius = 4.0", "acceptance_radius = 400.0"), r"\[path\]: acceptance_radius must be smaller"),
+        (("vrp = [2.0, 0.0, 0.0]", "vrp = [0.0, 0.0, 0.0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be non-zero"),
+        (("vrp = [2.0, 0.0, 0.0]", "vrp = [2.0, nan, 0.0]"), r"\[guidance\]: vrp\[1\] \(eps_y\) must be finite"),
+        (("k_i = [0.01, 0.02, 0.02]", "k_i = [0.01, -0.02, 0.02]"), r"\[guidance\]: k_i\[1\] \(y_e\) must be >= 0"),
+        (("k_i = [0.01, 0.02, 0.02]", "kp = [1, 1, 1]"), r"\[guidance\]: unknown field 'kp'"),
+        (("duration = 30.0", "duration = -1.0"), r"scenario: duration must be a finite number > 0"),
+        (("position_std = 0.0", "position_std = -1.0"), r"\[noise\]: position_std must be a finite number >= 0"),
+        (('kind = "constant"', 'kind = "tidal"'), r"\[current\] kind: must be one of"),
+        (("speed = 0.3", "speed = -0.3"), r"\[current\]: current speed must be a finite number >= 0"),
+        (("speed = 0.3", "speeed = 0.3"), r"\[current\]: unknown field 'speeed'"),
+        (("velocity = [1.5, 0, 0, 0, 0, 0]", "velocity = [1.5, 0, 0]"), r"initial_velocity must be a vector with 6"),
+        (("velocity = [1.5, 0, 0, 0, 0, 0]", "attitude = [0, 1.5707963267948966, 0]"), r"initial_attitude\[1\] \(theta\)"),
+        (("[[0.0, 0.0, 0.0], [100.0, 0.0, 5.0]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]"), r"\[path\]: waypoints 0 and 1 are coincident"),
+        (('name = "custom"', 'nom = "custom"'), r"top level: unknown field 'nom'"),
+        (("duration = 30.0", "duration = [30"), "not valid TOML"),
+    ],
+)
+def test_invalid_files_name_the_field(tmp_path, edit, message):
+    file = tmp_path / "bad.toml"
+    old, new = edit
+    assert old in VALID
+    file.write_text(VALID.replace(old, new, 1))
+    with pytest.raises(scenario.ScenarioError, match=message):
+        scenario.load(file)
+
+
+def test_missing_sections_and_names(tmp_path):
+    with pytest.raises(scenario.ScenarioError, match="missing field 'path'"):
+        scenario.from_dict({"name": "x"})
+    with pytest.raises(scenario.ScenarioError, match="no built-in scenario 'paper'"):
+        scenario.builtin("paper")
+    with pytest.raises(scenario.ScenarioError, match="neither a built-in scenario"):
+        scenario.resolve("paper")
+    with pytest.raises(scenario.ScenarioError, match="no such file"):
+        scenario.resolve(str(tmp_path / "absent.toml"))
+
+
+def test_python_objects_and_replace():
+    case = scenario.builtin("paper-ideal")
+    changed = case.replace(duration=10.0, settings=case.settings.replace(particle_speed=1.5))
+    assert changed.steps == 200 and changed.settings.particle_speed == 1.5 and case.duration == 900.0
+    with pytest.raises(ValueError, match="particle_speed must be a finite number > 0"):
+        case.settings.replace(particle_speed=0.0)
+    with pytest.raises(ValueError, match=r"inner_gains\[4\] must be > 0"):
+        case.settings.replace(inner_gains=(1, 1, 1, 1, 0, 1))
+    with pytest.raises(ValueError, match="rate_limits must be 3 numbers > 0"):
+        case.settings.replace(rate_limits=(1.0, math.nan, 1.0))

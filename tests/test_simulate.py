@@ -1,0 +1,229 @@
+"""The simulator: RK4 order, compiled = virtual machine, determinism, statuses, the noise-free accuracy goals."""
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from vrpguide import batch, closed_loop, compiled, current, path, remus100, scenario, simulate, trajectory
+
+requires_compiler = pytest.mark.skipif(compiled.find_compiler() is None, reason="no C compiler")
+
+
+def _quiet(case, **changes):
+    return case.replace(noise=scenario.MeasurementNoise(0.0, 0.0), **changes)
+
+
+def _observed_order(step, x0, horizon, reference, counts=(8, 16, 32, 64)):
+    def final(h_value):
+        state = np.array(x0, dtype=float)
+        for _ in range(int(round(horizon / h_value))):
+            state = np.array(step(state, h_value)).ravel()
+        return state
+
+    steps = np.array([horizon / n for n in counts])
+    target = reference(final)
+    errors = np.array([np.abs(final(h_value) - target).max() for h_value in steps])
+    return np.polyfit(np.log(steps), np.log(errors), 1)[0]
+
+
+def test_rk4_step_converges_at_order_four_on_an_oscillator():
+    """x'' = -w^2 x against its closed form; the slope of log error on log step is 4."""
+    omega = 1.3
+    x, h = ca.SX.sym("x", 2), ca.SX.sym("h")
+    rhs = lambda s: ca.vertcat(s[1], -(omega**2) * s[0])  # noqa: E731
+    step = ca.Function("step", [x, h], [closed_loop.rk4_step(rhs, x, h)])
+    horizon = 5.0
+    exact = np.array([math.cos(omega * horizon), -omega * math.sin(omega * horizon)])
+    slope = _observed_order(step, [1.0, 0.0], horizon, lambda final: exact)
+    assert 3.8 < slope < 4.2, slope
+
+
+def test_rk4_step_converges_at_order_four_on_the_vehicle_kinematics():
+    """eta_dot = J(eta) nu with a constant nu (nonlinear, smooth) against a fine-step reference."""
+    from vrpguide import kinematics
+
+    nu = np.array([1.5, 0.1, -0.05, 0.2, 0.3, -0.25])
+    x, h = ca.SX.sym("x", 6), ca.SX.sym("h")
+    step = ca.Function("step", [x, h], [closed_loop.rk4_step(lambda s: kinematics.euler_transformation(s) @ nu, x, h)])
+    slope = _observed_order(
+        step, [0, 0, 0, 0.1, 0.2, 0.3], 4.0, lambda final: final(4.0 / 4096), counts=(32, 64, 128, 256)
+    )
+    assert 3.8 < slope < 4.2, slope
+
+
+@pytest.fixture(scope="module")
+def short_current_case():
+    return scenario.builtin("paper-current").replace(duration=60.0)
+
+
+@requires_compiler
+def test_compiled_and_virtual_machine_runs_agree(short_current_case):
+    fast = simulate.simulate(short_current_case, seed=7, backend="compiled")
+    slow = simulate.simulate(short_current_case, seed=7, backend="vm")
+    assert fast.steps == slow.steps == short_current_case.steps
+    for name, a in fast.arrays().items():
+        b = slow.arrays()[name]
+        scale = max(1.0, float(np.abs(b).max())) if b.size else 1.0
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * scale, err_msg=name)
+
+
+def test_a_seed_gives_the_same_run_bit_for_bit(short_current_case):
+    first = simulate.simulate(short_current_case, seed=3)
+    again = simulate.simulate(short_current_case, seed=3)
+    other = simulate.simulate(short_current_case, seed=4)
+    for name, value in first.arrays().items():
+        np.testing.assert_array_equal(value, again.arrays()[name], err_msg=name)
+    assert not np.array_equal(first.errors, other.errors)
+
+
+def test_batch_is_identical_whatever_the_thread_count(short_current_case):
+    one = batch.simulate_batch(short_current_case, 4, seed=10, threads=1, keep_every=20)
+    two = batch.simulate_batch(short_current_case, 4, seed=10, threads=2, keep_every=20)
+    assert one.seeds == two.seeds == (10, 11, 12, 13)
+    for a, b in zip(one.metrics, two.metrics):
+        assert {k: v for k, v in a.items() if k != "wall_s"} == {k: v for k, v in b.items() if k != "wall_s"}
+    for a, b in zip(one.trajectories, two.trajectories):
+        np.testing.assert_array_equal(a.state, b.state)
+    single = simulate.simulate(short_current_case, seed=12)
+    np.testing.assert_array_equal(one.trajectories[2].errors, single.errors[::20])
+    assert one.summary()["runs"] == 4
+
+
+def test_the_ideal_study_completes_and_level_segments_converge_below_1_cm():
+    """No current, K_i = 0, no noise: level segments below 1 cm; slopes keep a vertical offset (reported)."""
+    from vrpguide import metrics
+
+    traj = simulate.simulate(_quiet(scenario.builtin("paper-ideal")))
+    assert traj.status == "complete" and traj.segment[-1] == traj.segment.max()
+    rows = metrics.segment_metrics(traj)
+    level = [r for r in rows if r["level"] and r["settled_samples"] > 0]
+    slopes = [r for r in rows if not r["level"] and r["settled_samples"] > 0]
+    assert len(level) >= 2 and len(slopes) >= 2
+    for row in level:
+        for axis in metrics.AXES:
+            assert row[f"settled_max_abs_{axis}_track_m"] < 0.01, row
+    for row in slopes:  # holding pitch needs heave force from the stern plane: a small vertical offset remains
+        assert 0.005 < row["settled_max_abs_vertical_track_m"] < 0.2, row
+        assert row["settled_max_abs_cross_track_m"] < 0.01, row
+
+
+def test_integral_action_cancels_a_constant_current_on_every_segment():
+    from vrpguide import metrics
+
+    case = _quiet(scenario.builtin("paper-current"), current=current.ConstantCurrent(0.5, math.pi / 2, 0.0))
+    traj = simulate.simulate(case)
+    assert traj.status == "complete"
+    rows = [r for r in metrics.segment_metrics(traj) if r["settled_samples"] > 0]
+    assert len(rows) >= 5
+    for row in rows:
+        for axis in metrics.AXES:
+            assert row[f"settled_max_abs_{axis}_track_m"] < 0.01, row
+    # The current is compensated by sideslip: the heading differs from the path azimuth (Fig. 8).
+    level_north = (traj.segment == 5) & (traj.time > traj.time[np.argmax(traj.segment == 5)] + 60)
+    assert np.degrees(np.abs(traj.state[level_north, 11]).mean()) > 5
+
+
+def test_the_lyapunov_formula_matches_its_derivative_along_the_command():
+    traj = simulate.simulate(scenario.builtin("paper-current").replace(duration=100.0), seed=2)
+    formula, kinematic = traj.lyapunov[:, 1], traj.lyapunov[:, 2]
+    np.testing.assert_allclose(kinematic, formula, rtol=1e-9, atol=1e-12)
+    assert np.all(traj.lyapunov[:, 0] >= 0)
+
+
+def test_time_limit_and_read_only_record(tmp_path):
+    case = scenario.builtin("paper-ideal").replace(duration=12.0)
+    traj = simulate.simulate(case, seed=1)
+    assert traj.status == "time_limit" and traj.steps == 240 and "time limit" in traj.status_detail
+    with pytest.raises(ValueError):
+        traj.errors[0, 0] = 1.0
+    traj.save(tmp_path / "run.npz")
+    loaded = trajectory.Trajectory.load(tmp_path / "run.npz")
+    assert loaded.status == traj.status and loaded.seed == 1
+    np.testing.assert_array_equal(loaded.state, traj.state)
+    for value in traj.arrays().values():
+        assert np.all(np.isfinite(value))
+
+
+def test_divergence_stops_the_run_with_a_status():
+    case = scenario.builtin("paper-ideal")
+    diverging = case.replace(settings=case.settings.replace(divergence_limit=1.0))
+    traj = simulate.simulate(diverging)
+    assert traj.status == "diverged" and traj.steps == 1
+    assert "step 0" in traj.status_detail and "divergence_limit = 1.0" in traj.status_detail
+
+
+@pytest.mark.parametrize("backend", ["compiled", "vm"])
+def test_a_non_finite_value_stops_the_run_and_is_named(backend):
+    if backend == "compiled" and compiled.find_compiler() is None:
+        pytest.skip("no C compiler")
+    case = scenario.builtin("paper-ideal").replace(duration=10.0)
+    inputs = simulate.exogenous_inputs(case, 0)
+    inputs[50, 6] = math.nan  # the current speed at step 50
+    runner = simulate.engine(backend)
+    workspace = simulate.Workspace(runner, case.steps)
+    steps, status, bad, final, _ = simulate.run_periods(case, 0, workspace, inputs=inputs)
+    traj = simulate.make_trajectory(case, 0, workspace, steps, status, bad, final, inputs, 0.0)
+    assert traj.status == "non_finite" and traj.steps == 50
+    assert "at step 50" in traj.status_detail and "non-finite" in traj.status_detail
+    for value in traj.arrays().values():
+        assert np.all(np.isfinite(value))
+
+
+def test_a_start_at_rest_saturates_the_fins_and_stays_finite():
+    case = scenario.builtin("paper-ideal").replace(initial_velocity=(0.0,) * 6, duration=30.0)
+    traj = simulate.simulate(case)
+    assert traj.status == "time_limit"
+    assert traj.saturated[0, 0] and traj.commanded[0, 2] > 0
+    assert traj.speed[-1] > 1.5  # the propeller accelerates the vehicle
+
+
+def test_rate_limits_bound_the_applied_actuator_rates():
+    case = scenario.builtin("paper-current").replace(duration=40.0)
+    limits = (0.1, 0.1, 50.0)
+    limited = case.replace(settings=case.settings.replace(rate_limits=limits))
+    traj = simulate.simulate(limited, seed=1)
+    rates = np.abs(np.diff(np.vstack([limited.initial_actuators, traj.applied]), axis=0)) / case.settings.step
+    assert np.all(rates <= np.array(limits) * (1 + 1e-12))
+    assert np.any(np.abs(traj.commanded - traj.applied) > 1e-3)
+
+
+def test_initial_particle_is_the_projection_of_the_vrp():
+    case = scenario.builtin("paper-ideal")
+    traj = simulate.simulate(case.replace(duration=1.0, noise=scenario.MeasurementNoise(0, 0)))
+    np.testing.assert_allclose(traj.errors[0], [0.0, 2.0, 0.0], atol=1e-12)
+
+
+def test_unknown_backend_is_rejected():
+    with pytest.raises(ValueError, match="backend must be one of"):
+        simulate.engine("gpu")
+
+
+def test_path_of_a_scenario_must_be_a_waypoint_path():
+    with pytest.raises(ValueError, match="WaypointPath"):
+        scenario.Scenario("x", path=[[0, 0, 0], [1, 0, 0]])
+
+
+def test_too_many_waypoints_for_the_library():
+    many = path.WaypointPath([[10.0 * k, 0.0, 0.0] for k in range(40)], 1.0)
+    with pytest.raises(ValueError, match="at most 32 waypoints"):
+        simulate.simulate(scenario.Scenario("long", path=many))
+
+
+def test_without_a_compiler_the_virtual_machine_runs_with_a_notice(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        "from vrpguide import scenario, simulate\n"
+        "run = simulate.simulate(scenario.builtin('paper-ideal').replace(duration=2.0))\n"
+        "print(run.status, run.steps, type(simulate.engine()).__name__)\n"
+    )
+    env = dict(os.environ, CC="no-such-compiler-here", VRPGUIDE_BUILD_DIR=str(tmp_path))
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["time_limit", "40", "VirtualMachineEngine"]
+    notice = [line for line in result.stderr.splitlines() if line.startswith("vrpguide:")]
+    assert len(notice) == 1 and "no C compiler" in notice[0] and "virtual machine" in notice[0]
