@@ -39,10 +39,10 @@ const casadi_int* vrpguide_lyapunov_sparsity_in(casadi_int i);
 const casadi_int* vrpguide_lyapunov_sparsity_out(casadi_int i);
 int vrpguide_lyapunov_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int vrpguide_lyapunov_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define vrpguide_lyapunov_SZ_ARG 16
-#define vrpguide_lyapunov_SZ_RES 7
+#define vrpguide_lyapunov_SZ_ARG 4
+#define vrpguide_lyapunov_SZ_RES 5
 #define vrpguide_lyapunov_SZ_IW 4
-#define vrpguide_lyapunov_SZ_W 610
+#define vrpguide_lyapunov_SZ_W 300
 void vrpguide_lyapunov_casadi_version(int* major, int* minor, int* patch);
 int vrpguide_lyapunov_casadi_int_size(void);
 int vrpguide_lyapunov_casadi_real_size(void);

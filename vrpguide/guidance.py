@@ -127,22 +127,21 @@ GUIDANCE_OUTPUTS = (
 )
 
 
-def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
-    """``casadi.Function`` ``name(x, p)`` of the guidance law on the active waypoint segment.
+def guidance_core(layout, handy_method="exact"):
+    """``casadi.Function`` ``(x, p, start, end)`` of the guidance law on the segment ``start -> end``.
 
-    ``x = [nu (6), eta (6, Euler), varpi, z_int (3), segment]`` (BODY, NED,
-    m, m s, -) and ``p`` of :mod:`vrpguide.parameters`.  Outputs
-    ``GUIDANCE_OUTPUTS``: ``nu_c`` (eq. 14) and its exact time derivative by
-    forward-mode AD along ``eta_dot = J(eta) nu``, ``varpi_dot`` (eq. 29) and
-    ``z_int_dot = eps``; the track errors (eq. 11), ``lambda_1`` (eq. 15b),
-    ``varpi_dot``, the VRP and particle positions, ``chi_p, nu_p`` and ``u_d``.
+    The waypoints of the segment are plain inputs here, so that every
+    derivative (``nu_c_dot`` below, ``V_dot`` in :mod:`vrpguide.lyapunov`) is
+    taken where the segment lookup is out of the way: differentiating through
+    the lookup's interpolant would evaluate its (zero) derivatives in every
+    step.  Outputs and ``x`` as :func:`guidance_function`.
     """
     attitude = remus100.EULER
     x = ca.SX.sym("x", 17)
     p = layout.symbol()
+    start, end = ca.SX.sym("start", 3), ca.SX.sym("end", 3)
     values = layout.split(p)
-    nu, pose, varpi, integral, segment = x[0:6], x[6:12], x[12], x[13:16], x[16]
-    start, end, _ = path.waypoint_segment(segment, values["segments"], layout.max_waypoints)
+    nu, pose, varpi, integral = x[0:6], x[6:12], x[12], x[13:16]
     law = guidance_law(
         pose,
         varpi,
@@ -169,4 +168,24 @@ def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
         ca.vertcat(law.point.azimuth, law.point.elevation),
         law.desired_speed,
     ]
+    return ca.Function(
+        "guidance_core", [x, p, start, end], outputs, ["x", "p", "start", "end"], [n for n, _ in GUIDANCE_OUTPUTS]
+    )
+
+
+def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
+    """``casadi.Function`` ``name(x, p)`` of the guidance law on the active waypoint segment.
+
+    ``x = [nu (6), eta (6, Euler), varpi, z_int (3), segment]`` (BODY, NED,
+    m, m s, -) and ``p`` of :mod:`vrpguide.parameters`.  Outputs
+    ``GUIDANCE_OUTPUTS``: ``nu_c`` (eq. 14) and its exact time derivative by
+    forward-mode AD along ``eta_dot = J(eta) nu``, ``varpi_dot`` (eq. 29) and
+    ``z_int_dot = eps``; the track errors (eq. 11), ``lambda_1`` (eq. 15b),
+    ``varpi_dot``, the VRP and particle positions, ``chi_p, nu_p`` and ``u_d``.
+    """
+    core = guidance_core(layout, handy_method)
+    x = ca.SX.sym("x", 17)
+    p = layout.symbol()
+    start, end, _ = path.waypoint_segment(x[16], layout.split(p)["segments"], layout.max_waypoints)
+    outputs = core(x, p, start, end)
     return ca.Function(name, [x, p], outputs, ["x", "p"], [n for n, _ in GUIDANCE_OUTPUTS], {"cse": True})

@@ -17,7 +17,7 @@ the actual closed loop.
 
 import casadi as ca
 
-from vrpguide import guidance, parameters, remus100
+from vrpguide import guidance, parameters, path, remus100
 
 OUTPUTS = ("V", "V_dot_formula", "V_dot_kinematic", "V_dot_closed_loop")
 
@@ -50,12 +50,13 @@ def state_function(layout=parameters.ParameterLayout(), handy_method="exact", na
     kinematic closed loop) and along ``eta_dot = J(eta) nu`` (the actual
     motion), both with ``varpi_dot`` of eq. (29) and ``z_int_dot = eps``.
     """
-    law = guidance.guidance_function(layout, handy_method)
+    core = guidance.guidance_core(layout, handy_method)
     x = ca.SX.sym("x", 17)
     p = layout.symbol()
+    start, end = ca.SX.sym("start", 3), ca.SX.sym("end", 3)  # the lookup is substituted after differentiating
     values = layout.split(p)
     nu, pose, integral = x[0:6], x[6:12], x[13:16]
-    g = law(x=x, p=p)
+    g = core(x=x, p=p, start=start, end=end)
     value = lyapunov_function(g["errors"], integral, values["k_i"])
     variables = ca.vertcat(pose, x[12], integral)
 
@@ -64,6 +65,7 @@ def state_function(layout=parameters.ParameterLayout(), handy_method="exact", na
         return lyapunov_rate_along(value, variables, rates)
 
     formula = lyapunov_rate_formula(g["errors"], values["k_p"], g["desired_speed"], values["particle_speed"])
-    return ca.Function(
-        name, [x, p], [value, formula, along(g["velocity"]), along(nu)], ["x", "p"], list(OUTPUTS), {"cse": True}
-    )
+    on_segment = ca.Function("lyapunov_core", [x, p, start, end], [value, formula, along(g["velocity"]), along(nu)])
+    segment_start, segment_end, _ = path.waypoint_segment(x[16], values["segments"], layout.max_waypoints)
+    outputs = on_segment(x, p, segment_start, segment_end)
+    return ca.Function(name, [x, p], outputs, ["x", "p"], list(OUTPUTS), {"cse": True})
