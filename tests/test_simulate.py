@@ -227,3 +227,11 @@ def test_without_a_compiler_the_virtual_machine_runs_with_a_notice(tmp_path):
     assert result.stdout.split() == ["time_limit", "40", "VirtualMachineEngine"]
     notice = [line for line in result.stderr.splitlines() if line.startswith("vrpguide:")]
     assert len(notice) == 1 and "no C compiler" in notice[0] and "virtual machine" in notice[0]
+
+
+def test_public_api():
+    import vrpguide
+
+    assert vrpguide.simulate_batch is batch.simulate_batch
+    assert vrpguide.simulate.simulate is simulate.simulate
+    assert {"Scenario", "WaypointPath", "GuidanceSettings", "Trajectory"} <= set(vrpguide.__all__)
