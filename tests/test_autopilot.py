@@ -85,3 +85,33 @@ def test_integral_is_clamped(pilot):
     assert x_next[3] == 0.5
     _, x_next, _, _ = _run(pilot, [50.0, 0.0, 0.0, -0.55, 0], measurement, settings)
     assert x_next[3] == -0.5
+
+
+def test_integral_bound_holds_across_a_switch(pilot):
+    """The rotated NED correction is clamped too (anisotropic K_i would otherwise blow z_int up)."""
+    settings = parameters.GuidanceSettings(k_i=(0.05, 0.001, 0.05), integral_limit=(1.0, 1.0, 1.0))
+    measurement = _measurement([100.0 - 1.5 - 2.0, 1.5, -0.5])  # inside the sphere: a switch
+    _, x_next, _, _ = _run(pilot, [97.0, 1.0, -1.0, 1.0, 0], measurement, settings)
+    assert x_next[4] == 1
+    assert np.all(np.abs(x_next[1:4]) <= 1.0)
+
+
+@pytest.mark.parametrize(
+    "controller, measurement_change",
+    [
+        ([50.0, 0, 0, 0, 0], (7, np.nan)),  # a NaN position measurement
+        ([50.0, 0, 0, 0, 0], (11, np.inf)),  # an infinite yaw
+        ([np.nan, 0, 0, 0, 0], None),  # a NaN path state
+        ([50.0, 0, 0, 0, 3], None),  # segment 3 of a 4-waypoint path does not exist
+        ([50.0, 0, 0, 0, -1], None),
+        ([50.0, 0, 0, 0, 0.5], None),  # not an integer
+    ],
+)
+def test_invalid_input_gives_nan_commands_and_a_status(pilot, controller, measurement_change):
+    measurement = _measurement([48.0, 1.0, 0.0])
+    if measurement_change is not None:
+        measurement[measurement_change[0]] = measurement_change[1]
+    ui, x_next, status, _ = _run(pilot, controller, measurement)
+    assert status == autopilot.STATUS_INVALID
+    assert np.all(np.isnan(ui))
+    np.testing.assert_array_equal(x_next, np.array(controller, dtype=float))

@@ -55,12 +55,15 @@ def _allocation(method="exact"):
 
 def test_allocation_reproduces_the_demand(rng):
     f = _allocation()
+    checked = 0
     for _ in range(50):
         nu = np.concatenate([rng.uniform(0.8, 2.5, 1), rng.uniform(-0.2, 0.2, 5)])
         demand = np.array([rng.uniform(-10, 30), rng.uniform(-1, 1), rng.uniform(-1, 1)])
         commands, saturated, produced = (np.array(v).ravel() for v in f(demand, nu))
         if not saturated.any():
             np.testing.assert_allclose(produced[[0, 4, 5]], demand, rtol=1e-10, atol=1e-12)
+            checked += 1
+    assert checked >= 35  # most demands are within the actuators' reach
 
 
 def test_allocation_sign_conventions():
@@ -98,3 +101,14 @@ def test_paper_allocation_has_the_opposite_pitch_sign():
     f = _allocation("paper")
     _, _, produced = (np.array(v).ravel() for v in f([5.0, 0.2, 0.0], [2.0, 0, 0, 0, 0, 0]))
     assert produced[4] < 0
+
+
+def test_propeller_inverse_is_continuous_through_zero_demand():
+    """Small braking demands are met by the forward branch below the zero-thrust speed; no jump at X = 0."""
+    f = _allocation()
+    nu = [2.0, 0, 0, 0, 0, 0]
+    rpm = {x: float(np.array(f([x, 0.0, 0.0], nu)[0]).ravel()[2]) for x in (-1e-6, 0.0, 1e-6)}
+    assert abs(rpm[1e-6] - rpm[-1e-6]) < 1e-3 and rpm[0.0] > 500  # the zero-thrust speed at 2 m/s
+    for demand in (-3.0, -0.5, 0.0, 0.5):  # all above X_min at 2 m/s: produced exactly
+        _, saturated, produced = (np.array(v).ravel() for v in f([demand, 0.0, 0.0], nu))
+        assert not saturated.any() and produced[0] == pytest.approx(demand, abs=1e-10)

@@ -93,7 +93,7 @@ def test_waypoint_path_is_immutable():
         ([[0, 0, 0], [10, 0, 0], [10, 0, 0]], 1.0, "waypoints 1 and 2 are coincident"),
         ([[0, 0, 0], [10, 0, 0], [10, 0, 50]], 1.0, "segment 1 .* is vertical"),
         ([[0, 0, 0], [10, 0, math.nan]], 1.0, "must be finite"),
-        ([[0, 0, 0], [10, 0, 0], [13, 0, 0]], 5.0, "acceptance_radius must be smaller than every segment"),
+        ([[0, 0, 0], [10, 0, 0], [13, 0, 0]], 5.0, "acceptance_radius must be smaller than half of every segment"),
         ([[0, 0, 0], [10, 0, 0]], 0.0, "acceptance_radius must be a finite number > 0"),
         ([[0, 0, 0], [10, 0, 0]], math.inf, "acceptance_radius must be a finite number"),
     ],

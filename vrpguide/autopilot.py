@@ -17,12 +17,15 @@ inner loop (eq. 13) and the allocation; then the discrete state update:
 Anti-windup (conditional integration plus a bound): an axis of ``z_int``
 stops integrating while the actuator that mainly acts on it is saturated
 (along-track: propeller; cross-track: rudder; vertical-track: stern plane),
-and each axis is clamped to ``+-integral_limit``.  ``nu_c_dot`` uses the
+and each axis is clamped to ``+-integral_limit`` (after a switch too).  ``nu_c_dot`` uses the
 nominal ``z_int_dot = eps``; the saturation flags come from the allocation,
 which depends on ``nu_c_dot``, so using them there would be an algebraic loop.
 
 Status output: 0 running, 1 the VRP entered the sphere of acceptance of the
-last waypoint (path complete).
+last waypoint (path complete), 3 invalid input: a non-finite measurement or
+path state, or a segment index outside the path.  On invalid input the
+commands are NaN and the path state is returned unchanged, so bad input never
+turns into finite actuator commands.
 """
 
 import casadi as ca
@@ -42,6 +45,14 @@ LOG = (
     ("desired_speed", 1),  # u_d (m/s)
 )
 INTEGRAL_ACTUATOR = (2, 0, 1)  # x_e <-> propeller, y_e <-> rudder, z_e <-> stern plane (indices into ui)
+STATUS_RUNNING, STATUS_COMPLETE, STATUS_INVALID = 0, 1, 3
+
+
+def _all(conditions):
+    result = conditions[0]
+    for condition in conditions[1:]:
+        result = ca.logic_and(result, condition)
+    return result
 
 
 def autopilot_function(
@@ -75,13 +86,13 @@ def autopilot_function(
 
     # Discrete update of the path state (once per period).
     frozen = ca.vertcat(*[allocated.saturated[k] for k in INTEGRAL_ACTUATOR])
-    limit = values["integral_limit"]
-    integral_next = ca.fmin(ca.fmax(integral + step * g["errors"] * (1 - frozen), -limit), limit)
+    integral_raw = integral + step * g["errors"] * (1 - frozen)
     varpi_next = varpi + step * g["varpi_rate"]
+    count = values["waypoint_count"]
     _, end, after = path.waypoint_segment(segment, values["segments"], layout.max_waypoints)
     offset = g["vrp_position"] - end
     inside = ca.dot(offset, offset) <= values["acceptance_radius"] ** 2
-    last = segment + 2 >= values["waypoint_count"]
+    last = segment + 2 >= count
     switch = ca.logic_and(inside, ca.logic_not(last))
     next_chi, next_nu = path.path_angles(after - end)
     next_rotation = path.path_frame(next_chi, next_nu)
@@ -89,15 +100,20 @@ def autopilot_function(
     # The NED velocity correction K_i z_int carries over a switch (see vrpguide.path).
     turn = next_rotation.T @ old_rotation
     k_i = values["k_i"]
-    correction = turn @ (k_i * integral_next)
-    rotated_integral = turn @ integral_next
-    rotated = ca.if_else(k_i > 0, correction / ca.if_else(k_i > 0, k_i, 1.0), rotated_integral)
-    x_next = ca.vertcat(
-        ca.if_else(switch, ca.dot(next_rotation[:, 0], offset), varpi_next),
-        ca.if_else(switch, rotated, integral_next),
-        segment + switch,
-    )
-    status = ca.if_else(ca.logic_and(inside, last), 1, 0)
+    correction = turn @ (k_i * integral_raw)
+    rotated = ca.if_else(k_i > 0, correction / ca.if_else(k_i > 0, k_i, 1.0), turn @ integral_raw)
+    limit = values["integral_limit"]
+    integral_next = ca.fmin(ca.fmax(ca.if_else(switch, rotated, integral_raw), -limit), limit)
+    x_next = ca.vertcat(ca.if_else(switch, ca.dot(next_rotation[:, 0], offset), varpi_next), integral_next, segment + switch)
+
+    # Bad input never becomes finite commands: a non-finite measurement or path state, or a segment
+    # outside the path, gives STATUS_INVALID, NaN commands and an unchanged path state.
+    finite = [ca.fabs(v) < ca.inf for v in ca.vertsplit(ca.vertcat(x, y))]
+    in_range = [segment >= 0, segment + 2 <= count, ca.floor(segment) == segment]
+    valid = _all(finite + in_range)
+    commands = ca.if_else(valid, allocated.commands, ca.DM.nan(3))
+    x_next = ca.if_else(valid, x_next, x)
+    status = ca.if_else(valid, ca.if_else(ca.logic_and(inside, last), STATUS_COMPLETE, STATUS_RUNNING), STATUS_INVALID)
     log = ca.vertcat(
         g["errors"],
         g["velocity"],
@@ -112,7 +128,7 @@ def autopilot_function(
     return ca.Function(
         name,
         [x, y, p],
-        [allocated.commands, x_next, status, log],
+        [commands, x_next, status, log],
         ["x", "y", "p"],
         ["ui", "x_next", "status", "log"],
         {"cse": True},

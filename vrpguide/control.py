@@ -6,6 +6,10 @@ Inner loop, feedback linearization (BODY frame)::
 
 with ``n`` of eq. (12) (zero current: the controller does not know it).  Only
 ``X``, ``M``, ``N`` (surge force, pitch and yaw moments) can be applied.
+Dropping ``Y, Z, K`` keeps the ``u, q, r`` error dynamics exactly
+``e_dot = -K e`` because this model's ``M`` has no entry coupling ``{u, q, r}``
+with ``{v, w, p}`` (its couplings are surge-pitch and sway-roll); a vehicle
+model with such entries would need them accounted for.
 ``nu_c_dot`` is exact: forward-mode AD of ``nu_c(eta, varpi, z_int)`` along
 ``eta_dot = J(eta) nu``, ``varpi_dot`` (eq. 29) and ``z_int_dot = eps``
 (:func:`commanded_velocity_rate`).  ``nu_c`` depends on the body pose, the
@@ -85,18 +89,26 @@ def _saturated(value, limit):
 def propeller_speed_for_thrust(thrust, speed_over_ground, model=remus100.DEFAULT_PARAMETERS):
     """The propeller speed (rev/s) that gives ``X_prop = thrust`` (N) in the model's thrust law.
 
-    Forward (``thrust > 0``): the positive root of ``A n^2 + B n = X`` with
-    ``A = rho D^4 KT_0``, ``B = rho D^4 (KT_max - KT_0)/Ja_max Va/D`` (``B <= 0``).
-    Reverse (``thrust <= 0``): ``n = -sqrt(-X / A)``.  Continuous at 0.
+    The model's forward law ``X = A n^2 + B n`` (``n > 0``, ``A = rho D^4 KT_0``,
+    ``B = rho D^4 (KT_max - KT_0)/Ja_max Va/D <= 0``) dips below zero for
+    ``0 < n < -B/A`` down to ``X_min = -B^2 / (4 A)``; the reverse law is
+    ``X = A n |n|`` (``n <= 0``).  Every demand ``X >= X_min`` takes the larger
+    forward root ``(-B + sqrt(B^2 + 4 A X)) / (2 A)``, continuous through
+    ``X = 0`` (where it is the zero-thrust speed ``-B/A``); a demand below
+    ``X_min`` takes the reverse root ``-sqrt(-X / A)``.  The one jump, at
+    ``X_min``, is where the model itself has no continuous inverse.  At zero
+    speed ``B = X_min = 0``: ``n = sign(X) sqrt(|X| / A)``.
     """
     p = model
     a = p.rho * p.propeller_diameter**4 * p.thrust_coefficient_0
     slope = (p.thrust_coefficient_max - p.thrust_coefficient_0) / p.advance_number_max
     advance = p.advance_speed_ratio * speed_over_ground
     b = p.rho * p.propeller_diameter**4 * slope * advance / p.propeller_diameter
+    least = -(b**2) / (4 * a)
     forward = (-b + ca.sqrt(ca.fmax(b**2 + 4 * a * thrust, 0))) / (2 * a)
     reverse = -ca.sqrt(ca.fmax(-thrust / a, 0))
-    return ca.if_else(thrust > 0, forward, reverse)
+    use_forward = ca.logic_or(thrust > 0, ca.logic_and(thrust >= least, b < 0))
+    return ca.if_else(use_forward, forward, reverse)
 
 
 def allocate(force_x, moment_m, moment_n, nu, model=remus100.DEFAULT_PARAMETERS):

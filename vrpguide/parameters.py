@@ -99,8 +99,11 @@ class GuidanceSettings:
 
     def __post_init__(self):
         vrp = validation.vector(self.vrp, "vrp", 3, ("eps_x", "eps_y", "eps_z"))
-        if vrp[0] == 0.0:
-            raise ValueError("vrp[0] (eps_x) must be non-zero: a VRP at eps_x = 0 makes the Handy Matrix singular")
+        if vrp[0] <= 0.0:
+            raise ValueError(
+                f"vrp[0] (eps_x) must be > 0 m, got {vrp[0]}: the VRP lies ahead of the body origin "
+                "(paper Sec. II; eps_x = 0 makes the Handy Matrix singular, a VRP behind turns the vehicle around)"
+            )
         _nonnegative_vector(self.inner_gains, "inner_gains", 6, ("u", "v", "w", "p", "q", "r"), "1/s")
         for k in (0, 4, 5):
             if self.inner_gains[k] <= 0:
@@ -157,7 +160,10 @@ def _nonnegative_vector(value, name, size, labels, unit):
 
 
 def _positive_or_infinite(value, name, size, unit):
-    array = np.array(value, dtype=float)
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        array = np.full(0, np.nan)
     if array.shape != (size,) or np.any(np.isnan(array)) or np.any(array <= 0):
         raise ValueError(f"{name} must be {size} numbers > 0 ({unit}; inf for none), got {value!r}")
     return array

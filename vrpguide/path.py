@@ -189,14 +189,15 @@ class WaypointPath:
     Parameters
     ----------
     waypoints : (n, 3) array-like, n >= 2, NED positions (m).
-    acceptance_radius : radius ``R`` of the sphere of acceptance (m), 0 < R < every segment length.
+    acceptance_radius : radius ``R`` of the sphere of acceptance (m), ``0 < 2 R <`` every segment length
+        (the spheres of consecutive waypoints do not overlap, so no segment is skipped).
 
     Raises
     ------
     ValueError
         Fewer than two waypoints, non-finite entries, coincident consecutive
         waypoints, a vertical segment (azimuth undefined), or an acceptance
-        radius not smaller than a segment.
+        radius not smaller than half a segment.
     """
 
     waypoints: np.ndarray
@@ -226,10 +227,11 @@ class WaypointPath:
                     f"segment {k} (waypoints {k} -> {k + 1}) is vertical: its azimuth chi_p (eq. 8a) is undefined; "
                     "give it a horizontal extent"
                 )
-            if radius >= length:
+            if 2 * radius >= length:
                 raise ValueError(
-                    f"acceptance_radius must be smaller than every segment: {radius} m >= length {length:.6g} m "
-                    f"of segment {k} (waypoints {k} -> {k + 1})"
+                    f"acceptance_radius must be smaller than half of every segment, so that the spheres of "
+                    f"consecutive waypoints do not overlap: {radius} m >= {length / 2:.6g} m, half of segment {k} "
+                    f"(waypoints {k} -> {k + 1})"
                 )
         points.flags.writeable = False
         object.__setattr__(self, "waypoints", points)

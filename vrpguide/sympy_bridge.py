@@ -128,7 +128,8 @@ def _trigonometric_symbols(expr):
             raise ValueError(f"trigonometric function of a non-symbol argument {argument}: not decided exactly")
     angles = {atom.args[0] for atom in expr.atoms(sympy.sin, sympy.cos, sympy.tan)}
     for angle in sorted(angles, key=str):
-        s, c = sympy.Symbol(f"sin_{angle}", real=True), sympy.Symbol(f"cos_{angle}", real=True)
+        # Dummy symbols: never equal to an input symbol of the same name.
+        s, c = sympy.Dummy(f"sin_{angle}", real=True), sympy.Dummy(f"cos_{angle}", real=True)
         replacements[sympy.sin(angle)] = s
         replacements[sympy.cos(angle)] = c
         replacements[sympy.tan(angle)] = s / c

@@ -138,6 +138,17 @@ def check_quaternion_rotation():
     return _exact("R(q)^T R(q) = I for a unit quaternion", "2a", f, [QUATERNION], True, UNIT_QUATERNION)
 
 
+def check_vrp_velocity():
+    """``d/dt (p_b + R E)`` along ``eta_dot = J(eta) nu`` is ``R (T_E nu)[0:3]`` (eqs. 1a, 4): T_E itself, not only its use."""
+    eta, nu, e = ca.SX.sym("eta", 6), ca.SX.sym("nu", 6), ca.SX.sym("E", 3)
+    rotation = kinematics.euler_rotation(eta[3], eta[4], eta[5])
+    position = kinematics.vrp_position(eta[0:3], rotation, e)
+    rate = ca.jtimes(position, eta, kinematics.euler_transformation(eta) @ nu)
+    f = ca.Function("vrp_rate", [eta, nu, e], [rate - kinematics.vrp_velocity(rotation, nu, e)])
+    inputs = [sympy.Matrix([*_real("x y z"), *ANGLES]), _real("u v w p q r"), [EPS_X, EPS_Y, EPS_Z]]
+    return _exact("d/dt (p + R E) = R (T_E nu)[0:3], the VRP velocity", "1a, 4", f, inputs, True)
+
+
 # --- the Handy Matrix -------------------------------------------------------------
 def _centreline_function(build):
     ex = ca.SX.sym("eps_x")
@@ -264,7 +275,7 @@ def check_equation25():
 
 # --- the Lyapunov analysis ------------------------------------------------------------
 def _lyapunov_chain(k_i_kind, tracking):
-    """``V_dot`` from eqs. (15b), (20), (21 corrected), (25) minus the claimed formula."""
+    """``(V_dot, claimed)``: ``V_dot`` from eqs. (15b), (20), (21 corrected), (25), and the paper's formula."""
     errors, integral = ca.SX.sym("eps", 3), ca.SX.sym("z", 3)
     a = ca.SX.sym("a", 4)
     speeds = ca.SX.sym("speeds", 3)  # u_d (or unused), u_p, k_x
@@ -290,7 +301,14 @@ def _lyapunov_chain(k_i_kind, tracking):
     errors_rate = s_p @ errors + rotation.T @ (lam - particle_velocity)
     value = lyapunov.lyapunov_function(errors, integral, k_i)
     rate = lyapunov.lyapunov_rate_along(value, ca.vertcat(errors, integral), ca.vertcat(errors_rate, errors))
-    return ca.Function("vdot", [errors, integral, a, speeds, k_p, k_i_free], [rate - claimed])
+    return ca.Function("vdot", [errors, integral, a, speeds, k_p, k_i_free], [rate, claimed])
+
+
+def _difference(function):
+    """The Function ``rate - claimed`` of a :func:`_lyapunov_chain`."""
+    symbols = [ca.SX.sym(function.name_in(k), function.sparsity_in(k)) for k in range(function.n_in())]
+    rate, claimed = function(*symbols)
+    return ca.Function("difference", symbols, [rate - claimed])
 
 
 def _lyapunov_inputs():
@@ -310,7 +328,7 @@ def check_equation26(k_i_kind, relied_on):
     return _exact(
         f"V_dot = -eps^T K_p eps + (u_d - u_p) x_e, {label}",
         "26",
-        _lyapunov_chain(k_i_kind, tracking=False),
+        _difference(_lyapunov_chain(k_i_kind, tracking=False)),
         _lyapunov_inputs(),
         relied_on,
         expect_note=note,
@@ -321,31 +339,29 @@ def check_equation28():
     return _exact(
         "V_dot = -eps^T K_p eps - k_x x_e^2 with u_d = u_p - k_x x_e, K_i > 0 symmetric",
         "28",
-        _lyapunov_chain("symmetric", tracking=True),
+        _difference(_lyapunov_chain("symmetric", tracking=True)),
         _lyapunov_inputs(),
         True,
     )
 
 
 def check_exponential_stability_claim():
-    """The abstract claims GES; with K_i > 0, V_dot does not depend on z_int, so it is not negative definite."""
-    errors, integral = ca.SX.sym("eps", 3), ca.SX.sym("z", 3)
-    k_p = ca.SX.sym("kp", 3)
-    claimed = -ca.dot(errors, ca.diag(k_p) @ errors)
-    f = ca.Function("ges", [errors, integral, k_p], [ca.jacobian(claimed, integral)])
-    result = _exact(
-        "V_dot negative definite in [eps; z_int] for K_i > 0 (the abstract's GES)",
-        "28",
-        f,
-        [_real("x_e y_e z_e"), _real("z_1:4"), _real("kp_1:4")],
-        False,
-    )
-    # The check above proves dV_dot/dz_int = 0 identically, i.e. the claim fails.
+    """The abstract claims GES; with K_i > 0 the product's V_dot vanishes at eps = 0 for every z_int."""
+    chain = _lyapunov_chain("symmetric", tracking=True)
+    symbols = [ca.SX.sym(chain.name_in(k), chain.sparsity_in(k)) for k in range(chain.n_in())]
+    symbols[0] = ca.SX.zeros(3)  # eps = 0, z_int free
+    rate, _ = chain(*symbols)
+    f = ca.Function("ges", [s for k, s in enumerate(symbols) if k != 0], [rate])
+    inputs = _lyapunov_inputs()[1:]
+    result = _exact("V_dot negative definite in [eps; z_int] for K_i > 0 (the abstract's GES)", "28", f, inputs, False)
+    # V_dot(eps = 0, z_int) = 0 identically disproves negative definiteness; anything else leaves it open.
+    if not result.holds:
+        return dataclasses.replace(result, holds=True, detail="V_dot does not vanish at eps = 0: not disproved here")
     return dataclasses.replace(
         result,
-        holds=not result.holds,
-        detail="dV_dot/dz_int reduces to 0 identically, so V_dot = 0 at eps = 0 for any z_int != 0: "
-        "only negative semi-definite; Section V shows global convergence (Barbalat), not GES",
+        holds=False,
+        detail="V_dot of the product's law reduces to 0 at eps = 0 for every z_int and symmetric K_i, so it is only "
+        "negative semi-definite in [eps; z_int]; Section V shows global convergence (Barbalat), not GES",
     )
 
 
@@ -359,8 +375,10 @@ def _random_closed_loop_point(rng, layout):
         tracking_gain=rng.uniform(0, 0.5),
     )
     p = settings.pack(path.WaypointPath(waypoints, 2.0), layout)
-    nu = np.concatenate([rng.uniform(0, 2.5, 1), rng.uniform(-0.3, 0.3, 5)])
-    pose = np.concatenate([waypoints[1] + rng.normal(size=3) * 5, rng.uniform(-0.5, 0.5, 2), rng.uniform(-3, 3, 1)])
+    nu = np.concatenate([rng.uniform(-0.5, 2.5, 1), rng.uniform(-0.3, 0.3, 5)])
+    # a quarter of the points pitch within 0.07 rad of the Euler singularity theta = +-pi/2
+    theta = rng.choice([-1, 1]) * rng.uniform(1.5, 1.5007963) if rng.random() < 0.25 else rng.uniform(-0.5, 0.5)
+    pose = np.concatenate([waypoints[1] + rng.normal(size=3) * 5, [rng.uniform(-0.5, 0.5), theta, rng.uniform(-3, 3)]])
     controller = np.concatenate([rng.uniform(-10, 100, 1), rng.normal(size=3), [float(rng.integers(0, 3))]])
     return np.concatenate([nu, pose, controller]), p
 
@@ -441,7 +459,7 @@ def check_model_recombination():
     return _randomized("M nu_dot = tau_act(ui, nu) - n(nu, eta) at zero current", "12", residual, True, tolerance=1e-12)
 
 
-def _allocation_residual(method, moment_sign):
+def _allocation_residual(method):
     x, m, n = (ca.SX.sym(s) for s in "XMN")
     nu = ca.SX.sym("nu", 6)
     allocated = control.ALLOCATIONS[method](x, m, n, nu)
@@ -450,12 +468,13 @@ def _allocation_residual(method, moment_sign):
     f = ca.Function("alloc", [ca.vertcat(x, m, n), nu], [ca.vertcat(tau[0], tau[4], tau[5]), allocated.saturated])
 
     def residual(rng):
-        nu_value = np.concatenate([rng.uniform(0.5, 2.5, 1), rng.uniform(-0.2, 0.2, 5)])
-        demand = np.array([rng.uniform(-5, 20), moment_sign * rng.uniform(0.01, 0.5), rng.uniform(-0.5, 0.5)])
-        produced, saturated = (np.array(v).ravel() for v in f(demand, nu_value))
-        if saturated.any():
-            return 0.0, 1.0
-        return np.abs(produced - demand).max(), np.abs(demand).max()
+        """At a random unsaturated point (redrawn until none saturates): the error and the scale."""
+        while True:
+            nu_value = np.concatenate([rng.uniform(0.5, 2.5, 1), rng.uniform(-0.2, 0.2, 5)])
+            demand = np.array([rng.uniform(-5, 20), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)])
+            produced, saturated = (np.array(v).ravel() for v in f(demand, nu_value))
+            if not saturated.any():
+                return np.abs(produced - demand).max(), np.abs(demand).max()
 
     return residual
 
@@ -464,9 +483,10 @@ def check_allocation():
     return _randomized(
         "allocation: tau_act(allocate(X, M, N), nu) = (X, M, N) when no actuator saturates",
         "3, 13",
-        _allocation_residual("exact", 1.0),
+        _allocation_residual("exact"),
         True,
         tolerance=1e-10,
+        note="demands of both signs, redrawn where an actuator saturates",
     )
 
 
@@ -474,7 +494,7 @@ def check_paper_allocation():
     return _randomized(
         "the paper's allocation formulas (Section VI) produce the demanded (X, M, N)",
         "Sec. VI",
-        _allocation_residual("paper", 1.0),
+        _allocation_residual("paper"),
         False,
         points=50,
         tolerance=1e-6,
@@ -486,6 +506,7 @@ def checks():
     """The checks in report order, as ``(callable, args)`` pairs."""
     return (
         (check_vrp_transform_inverse, ()),
+        (check_vrp_velocity, ()),
         (check_euler_rotation, ()),
         (check_quaternion_rotation, ()),
         (check_equation16, ("exact", True)),
