@@ -18,7 +18,7 @@ DEFAULT_OUT = ROOT / "generated"
 
 def compare(expected, directory):
     """Messages describing how ``directory`` differs from ``expected`` (empty when identical)."""
-    present = {p.name: p.read_text() for p in directory.glob("*") if p.suffix in (".c", ".h")}
+    present = {p.name: p.read_text(encoding="utf-8") for p in directory.glob("*") if p.suffix in (".c", ".h")}
     messages = []
     for name in sorted(set(expected) | set(present)):
         if name not in present:
@@ -55,7 +55,7 @@ def main(argv=None):
         if stale.suffix in (".c", ".h") and stale.name not in expected:
             stale.unlink()
     for name, text in expected.items():
-        (args.out / name).write_text(text)
+        (args.out / name).write_text(text, encoding="utf-8", newline="\n")
     print(f"wrote {len(expected)} files to {args.out}")
     return 0
 

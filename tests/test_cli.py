@@ -44,6 +44,11 @@ def test_invalid_scenario_exits_2(tmp_path, capsys):
     assert "at least 2 waypoints" in capsys.readouterr().err
 
 
+def test_zero_runs_is_an_error(capsys):
+    assert cli.main(["simulate", "paper-ideal", "--runs", "0"]) == 2
+    assert "--runs must be >= 1" in capsys.readouterr().err
+
+
 def test_bench_reports_the_figures(capsys):
     assert cli.main(["bench", "--runs", "2", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)

@@ -100,6 +100,45 @@ def test_library_is_cached_by_content_hash(tmp_path):
 
 
 @requires_compiler
+def test_concurrent_builds_of_one_library_agree(tmp_path):
+    import concurrent.futures
+
+    sources = {k: v for k, v in compiled.generated_sources().items() if k.startswith("vrpguide_remus100")}
+    with concurrent.futures.ThreadPoolExecutor(3) as pool:
+        paths = list(pool.map(lambda _: compiled.build(sources, tmp_path), range(3)))
+    assert len(set(paths)) == 1 and paths[0].exists()
+    assert not list(tmp_path.glob("build-*"))  # no temporary folder left behind
+    library = compiled.load(paths[0], ["vrpguide_remus100_xdot"])
+    assert library["vrpguide_remus100_xdot"]([1.0] + [0.0] * 11, [0, 0, 1000], [0, 0, 0])[1][0, 0] == 1.0
+
+
+@requires_compiler
+def test_a_compiler_command_with_arguments(tmp_path):
+    compiler = compiled.find_compiler()
+    sources = {"vrpguide_tiny.c": "int vrpguide_tiny(void) { return 1; }\n"}
+    plain = compiled.build(sources, tmp_path, compiler)
+    with_flag = compiled.build(sources, tmp_path, f"{compiler} -DVRPGUIDE_UNUSED=1")
+    assert plain != with_flag and with_flag.exists()
+
+
+@requires_compiler
+def test_bindings_have_their_own_buffers(library):
+    function = library["vrpguide_remus100_xdot"]
+    x1, x2 = np.array([1.0] + [0.0] * 11), np.array([2.0] + [0.0] * 11)
+    ui, flow = np.array([0.0, 0.0, 1000.0]), np.zeros(3)
+    out1, out2 = [np.zeros(12), np.zeros(1)], [np.zeros(12), np.zeros(1)]
+    first = function.bind([x1, ui, flow], out1)
+    second = function.bind([x2, ui, flow], out2)
+    first()
+    second()
+    assert out1[1][0] == 1.0 and out2[1][0] == 2.0
+    with pytest.raises(ValueError, match="must hold 12 entries"):
+        function.bind([np.zeros(2), ui, flow], out1)
+    with pytest.raises(ValueError, match="float64"):
+        function.bind([x1.astype(np.float32), ui, flow], out1)
+
+
+@requires_compiler
 def test_a_compile_error_is_reported(tmp_path):
     with pytest.raises(compiled.BuildError, match="failed"):
         compiled.build({"broken.c": "int f(void) { return }\n"}, tmp_path)

@@ -57,3 +57,21 @@ def test_constant_current_and_checks():
         current.ConstantCurrent(-0.1)
     with pytest.raises(ValueError, match="time_constant must be a finite number > 0"):
         current.GaussMarkovCurrent(time_constant=0.0)
+
+
+@pytest.mark.parametrize("time_constant", [1e-6, 0.01, 0.05, 1.0])
+def test_short_time_constants_stay_finite(time_constant):
+    model = current.GaussMarkovCurrent(speed_std=0.05, direction_std=0.1, time_constant=time_constant)
+    series = model.series(30000, 0.05, np.random.default_rng(1))
+    assert np.all(np.isfinite(series))
+    assert series[:, 0].std() == pytest.approx(0.05, rel=0.1)
+
+
+def test_recursion_with_a_small_factor_equals_the_loop(rng):
+    inputs, factor = rng.normal(size=3000), math.exp(-1.0)
+    expected, y = [], 0.3
+    for value in inputs:
+        y = factor * y + value
+        expected.append(y)
+    np.testing.assert_allclose(current.first_order_recursion(factor, inputs, 0.3), expected, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(current.first_order_recursion(0.0, inputs, 5.0), inputs)

@@ -59,12 +59,12 @@ def test_toml_file(tmp_path):
 @pytest.mark.parametrize(
     "edit, message",
     [
-        (("acceptance_radius = 4.0", "acceptance_radius = 400.0"), r"\[path\]: acceptance_radius must be smaller"),
-        (("vrp = [2.0, 0.0, 0.0]", "vrp = [0.0, 0.0, 0.0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be non-zero"),
+        (("acceptance_radius = 4.0", "acceptance_radius = 400.0"), r"\[path\]: acceptance_radius must be smaller than half"),
+        (("vrp = [2.0, 0.0, 0.0]", "vrp = [0.0, 0.0, 0.0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be > 0"),
         (("vrp = [2.0, 0.0, 0.0]", "vrp = [2.0, nan, 0.0]"), r"\[guidance\]: vrp\[1\] \(eps_y\) must be finite"),
         (("k_i = [0.01, 0.02, 0.02]", "k_i = [0.01, -0.02, 0.02]"), r"\[guidance\]: k_i\[1\] \(y_e\) must be >= 0"),
         (("k_i = [0.01, 0.02, 0.02]", "kp = [1, 1, 1]"), r"\[guidance\]: unknown field 'kp'"),
-        (("duration = 30.0", "duration = -1.0"), r"scenario: duration must be a finite number > 0"),
+        (("duration = 30.0", "duration = -1.0"), r"top level: duration must be a finite number > 0"),
         (("position_std = 0.0", "position_std = -1.0"), r"\[noise\]: position_std must be a finite number >= 0"),
         (('kind = "constant"', 'kind = "tidal"'), r"\[current\] kind: must be one of"),
         (("speed = 0.3", "speed = -0.3"), r"\[current\]: current speed must be a finite number >= 0"),
@@ -74,6 +74,11 @@ def test_toml_file(tmp_path):
         (("[[0.0, 0.0, 0.0], [100.0, 0.0, 5.0]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]"), r"\[path\]: waypoints 0 and 1 are coincident"),
         (('name = "custom"', 'nom = "custom"'), r"top level: unknown field 'nom'"),
         (("duration = 30.0", "duration = [30"), "not valid TOML"),
+        (("duration = 30.0", "duration = 0.01"), r"duration must span 1 to 5000000 steps"),
+        (('kind = "constant"', 'kind = ["mss"]'), r"\[current\] kind: must be one of"),
+        (("rate_limits = [inf, inf, inf]", 'rate_limits = "fast"'), r"\[guidance\]: rate_limits must be 3 numbers"),
+        (("velocity = [1.5, 0, 0, 0, 0, 0]", 'velocity = "fast"'), r"\[initial\] velocity: initial_velocity must be"),
+        (('name = "custom"', "name = 3"), r"top level: name must be a string"),
     ],
 )
 def test_invalid_files_name_the_field(tmp_path, edit, message):

@@ -1,5 +1,6 @@
 """The simulator: RK4 order, compiled = virtual machine, determinism, statuses, the noise-free accuracy goals."""
 
+import dataclasses
 import math
 
 import casadi as ca
@@ -140,10 +141,22 @@ def test_time_limit_and_read_only_record(tmp_path):
         traj.errors[0, 0] = 1.0
     traj.save(tmp_path / "run.npz")
     loaded = trajectory.Trajectory.load(tmp_path / "run.npz")
-    assert loaded.status == traj.status and loaded.seed == 1
-    np.testing.assert_array_equal(loaded.state, traj.state)
+    for field in dataclasses.fields(trajectory.Trajectory):
+        value, again = getattr(traj, field.name), getattr(loaded, field.name)
+        if isinstance(value, np.ndarray):
+            assert again.dtype == value.dtype, field.name
+            np.testing.assert_array_equal(again, value, err_msg=field.name)
+        else:
+            assert again == value and type(again) is type(value), field.name
     for value in traj.arrays().values():
         assert np.all(np.isfinite(value))
+
+
+def test_decimated_record_keeps_its_row_spacing():
+    traj = simulate.simulate(scenario.builtin("paper-ideal").replace(duration=12.0), seed=1)
+    coarse = traj.decimated(10)
+    assert coarse.steps == 24 and coarse.step == pytest.approx(0.5)
+    np.testing.assert_allclose(np.diff(coarse.time), coarse.step)
 
 
 def test_divergence_stops_the_run_with_a_status():
@@ -156,6 +169,7 @@ def test_divergence_stops_the_run_with_a_status():
 
 @pytest.mark.parametrize("backend", ["compiled", "vm"])
 def test_a_non_finite_value_stops_the_run_and_is_named(backend):
+    """The time loop itself (bypassing the input check) stops at the first NaN and names it."""
     if backend == "compiled" and compiled.find_compiler() is None:
         pytest.skip("no C compiler")
     case = scenario.builtin("paper-ideal").replace(duration=10.0)
@@ -163,12 +177,64 @@ def test_a_non_finite_value_stops_the_run_and_is_named(backend):
     inputs[50, 6] = math.nan  # the current speed at step 50
     runner = simulate.engine(backend)
     workspace = simulate.Workspace(runner, case.steps)
-    steps, status, bad, final, _ = simulate.run_periods(case, 0, workspace, inputs=inputs)
-    traj = simulate.make_trajectory(case, 0, workspace, steps, status, bad, final, inputs, 0.0)
+    x = case.initial_state()
+    steps, status, bad = runner.run(x, inputs, case.settings.pack(case.path), workspace.states, workspace.log,
+                                    workspace.buffers)
+    assert steps == 51 and status == 3
+    # The log of step 50 is finite (computed at its start); the state after it is the first NaN.
+    assert np.all(np.isfinite(workspace.log[50])) and 0 <= bad < runner.state_size
+    assert simulate.quantity_names()[bad] == "state u"
+    np.testing.assert_array_equal(x, workspace.states[50])  # x keeps the last finite state
+    traj = simulate.make_trajectory(case, 0, workspace, steps, status, bad, x, inputs, 0.0)
     assert traj.status == "non_finite" and traj.steps == 50
-    assert "at step 50" in traj.status_detail and "non-finite" in traj.status_detail
+    assert f"non-finite {simulate.quantity_names()[bad]} at step 50" in traj.status_detail
+    np.testing.assert_array_equal(traj.final_state, workspace.states[50, :12])
     for value in traj.arrays().values():
         assert np.all(np.isfinite(value))
+
+
+def test_non_finite_inputs_are_rejected_naming_step_and_quantity():
+    case = scenario.builtin("paper-ideal").replace(duration=10.0)
+    inputs = simulate.exogenous_inputs(case, 0)
+    inputs[50, 6] = math.nan
+    workspace = simulate.Workspace(simulate.engine(), case.steps)
+    with pytest.raises(ValueError, match=r"current V_c \(m/s\) is not finite at step 50"):
+        simulate.run_periods(case, 0, workspace, inputs=inputs)
+    with pytest.raises(ValueError, match="more than the workspace"):
+        simulate.run_periods(case, 0, simulate.Workspace(simulate.engine(), 10), inputs=inputs)
+
+
+@requires_compiler
+def test_the_compiled_loop_checks_every_array_before_calling_c():
+    runner = simulate.engine("compiled")
+    case = scenario.builtin("paper-ideal").replace(duration=1.0)
+    inputs, p, x = simulate.exogenous_inputs(case, 0), case.settings.pack(case.path), case.initial_state()
+    workspace = simulate.Workspace(runner, 10)
+    with pytest.raises(ValueError, match="log must hold"):
+        runner.run(x, inputs, p, None, workspace.log, workspace.buffers)  # 20 inputs, 10 log rows
+    with pytest.raises(ValueError, match="p must hold"):
+        runner.run(x, inputs[:10], p[:-1].copy(), None, workspace.log, workspace.buffers)
+    with pytest.raises(ValueError, match="x must be a C-contiguous numpy array of float64"):
+        runner.run(x.astype(np.float32), inputs[:10], p, None, workspace.log, workspace.buffers)
+    with pytest.raises(ValueError, match="inputs must be a C-contiguous"):
+        runner.run(x, np.asfortranarray(inputs[:10]), p, None, workspace.log, workspace.buffers)
+
+
+def test_an_empty_run_has_metrics():
+    from vrpguide import metrics
+
+    case = scenario.builtin("paper-ideal").replace(duration=1.0)
+    runner = simulate.engine()
+    workspace = simulate.Workspace(runner, case.steps)
+    inputs = simulate.exogenous_inputs(case, 0)
+    inputs[0, 0] = math.nan  # non-finite at the very first step
+    x = case.initial_state()
+    steps, status, bad = runner.run(x, inputs, case.settings.pack(case.path), workspace.states, workspace.log,
+                                    workspace.buffers)
+    traj = simulate.make_trajectory(case, 0, workspace, steps, status, bad, x, inputs, 0.0)
+    values = metrics.metrics(traj)
+    assert traj.steps == 0 and values["steps"] == 0 and values["convergence_time_s"] == []
+    assert math.isnan(values["rms_cross_track_m"]) and values["segments"] == []
 
 
 def test_a_start_at_rest_saturates_the_fins_and_stays_finite():

@@ -47,7 +47,7 @@ def casadi_source(functions, stem):
         generator.add(function)
     with tempfile.TemporaryDirectory() as directory:
         generator.generate(directory + "/")
-        return {name: (pathlib.Path(directory) / name).read_text() for name in (f"{stem}.c", f"{stem}.h")}
+        return {name: (pathlib.Path(directory) / name).read_text(encoding="utf-8") for name in (f"{stem}.c", f"{stem}.h")}
 
 
 def module_source(module, functions, summaries):
@@ -66,7 +66,13 @@ def driver_source(step):
         "@NX@": str(step.nnz_in(0)),
         "@NU@": str(step.nnz_in(1)),
         "@NLOG@": str(step.nnz_out(1)),
+        "@NP@": str(step.nnz_in(2)),
     }
+    # The driver copies x_next into x and reads the status from the first log entry.
+    from vrpguide import closed_loop
+
+    if step.nnz_out(0) != step.nnz_in(0) or closed_loop.LOG[0][0] != "status":
+        raise ValueError(f"{step.name()} does not have the shape the driver needs (x_next like x, status first)")
     summary = (
         "vrpguide_simulate:",
         "  runs periods of vrpguide_closed_loop_step in a loop, logging each one, and stops",
@@ -76,7 +82,7 @@ def driver_source(step):
     preamble = preamble.replace(" */\n", "".join(f" * {line}\n" for line in summary) + " */\n")
     files = {}
     for suffix in ("c", "h"):
-        text = (templates / f"driver.{suffix}").read_text()
+        text = (templates / f"driver.{suffix}").read_text(encoding="utf-8")
         for key, value in replacements.items():
             text = text.replace(key, value)
         files[f"{DRIVER_STEM}.{suffix}"] = preamble + text

@@ -60,6 +60,8 @@ def _print_metrics(values):
 def _simulate(args):
     from vrpguide import batch, metrics, plots, scenario, simulate
 
+    if args.runs < 1:
+        raise ValueError(f"--runs must be >= 1, got {args.runs}")
     case = scenario.resolve(args.scenario)
     if args.duration is not None:
         case = case.replace(duration=args.duration)
@@ -141,7 +143,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except ValueError as error:
+    except (ValueError, RuntimeError) as error:
         print(f"vrpguide {args.command}: error: {error}", file=sys.stderr)
         return 2
 

@@ -12,8 +12,8 @@
   function's sizes from the library itself (its ``_work`` query and
   sparsity patterns) and preallocates the buffers once.
 * :func:`default_library` does both for the committed ``generated/`` sources
-  and returns ``None`` (after a one-line notice) where no compiler exists, so
-  that callers fall back to the CasADi virtual machine.
+  and returns ``None`` (after a one-line notice) where no compiler exists or
+  the build fails, so that callers fall back to the CasADi virtual machine.
 
 The cache folder is ``$VRPGUIDE_BUILD_DIR`` if set, else ``.build/`` (git-ignored)
 in a source checkout, else ``$XDG_CACHE_HOME/vrpguide`` (``~/.cache/vrpguide``).
@@ -25,9 +25,12 @@ import hashlib
 import importlib.resources
 import os
 import pathlib
+import shlex
 import shutil
 import subprocess
 import sys
+import tempfile
+import threading
 
 import numpy as np
 
@@ -67,7 +70,7 @@ def generated_sources():
         folder = root / "generated"
     else:
         folder = importlib.resources.files("vrpguide") / "generated"
-    files = {p.name: p.read_text() for p in folder.iterdir() if p.name.endswith((".c", ".h"))}
+    files = {p.name: p.read_text(encoding="utf-8") for p in folder.iterdir() if p.name.endswith((".c", ".h"))}
     if not files:
         raise FileNotFoundError(f"no generated C sources in {folder}; run `python -m codegen`")
     return dict(sorted(files.items()))
@@ -85,10 +88,11 @@ def build_directory():
 
 
 def find_compiler():
-    """The C compiler command (``$CC`` or ``cc``/``gcc`` on PATH), or None."""
+    """The C compiler command (``$CC``, which may carry arguments, or ``cc``/``gcc`` on PATH), or None."""
     candidate = os.environ.get("CC")
     if candidate:
-        return shutil.which(candidate.split()[0]) and candidate
+        words = shlex.split(candidate)
+        return candidate if words and shutil.which(words[0]) else None
     for name in ("cc", "gcc"):
         if shutil.which(name):
             return name
@@ -97,21 +101,26 @@ def find_compiler():
 
 @functools.cache
 def _compiler_identity(compiler):
-    result = subprocess.run([compiler, "--version"], capture_output=True, text=True, check=False)
+    result = subprocess.run([*shlex.split(compiler), "--version"], capture_output=True, text=True, check=False)
     return (result.stdout.splitlines() or [""])[0]
 
 
 def library_hash(sources, compiler):
-    """Hash of the sources, the flags and the compiler's identity (hex)."""
+    """Hash of the sources, the flags, the compiler command and its identity (hex)."""
     digest = hashlib.sha256()
     for name, text in sorted(sources.items()):
         digest.update(name.encode() + b"\0" + text.encode() + b"\0")
-    digest.update(" ".join(FLAGS).encode() + b"\0" + _compiler_identity(compiler).encode())
+    digest.update(" ".join(FLAGS).encode() + b"\0" + compiler.encode() + b"\0" + _compiler_identity(compiler).encode())
     return digest.hexdigest()[:20]
 
 
 def build(sources, directory=None, compiler=None):
-    """Compile ``sources`` (``{file name: text}``) into a cached shared library; returns its path."""
+    """Compile ``sources`` (``{file name: text}``) into a cached shared library; returns its path.
+
+    Safe when several processes or threads build at once: each compiles in a
+    private temporary folder into a private temporary file, and the result is
+    moved into place atomically.
+    """
     compiler = compiler or find_compiler()
     if compiler is None:
         raise BuildError("no C compiler found: install gcc or set CC")
@@ -120,17 +129,28 @@ def build(sources, directory=None, compiler=None):
     library = directory / f"libvrpguide-{key}.so"
     if library.exists():
         return library
-    source_dir = directory / f"src-{key}"
-    source_dir.mkdir(parents=True, exist_ok=True)
-    for name, text in sources.items():
-        (source_dir / name).write_text(text)
-    partial = directory / f".libvrpguide-{key}.{os.getpid()}.so"
-    command = [*compiler.split(), *FLAGS, "-o", str(partial), *sorted(str(source_dir / n) for n in sources if n.endswith(".c")), "-lm"]
-    result = subprocess.run(command, capture_output=True, text=True, check=False)
-    if result.returncode != 0:
-        raise BuildError(f"{' '.join(command)} failed:\n{result.stderr}")
-    os.replace(partial, library)  # atomic: concurrent builders never see a partial file
+    directory.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"build-{key}-", dir=directory) as work:
+        work = pathlib.Path(work)
+        for name, text in sources.items():
+            (work / name).write_text(text, encoding="utf-8", newline="\n")
+        partial = work / "library.so"
+        sources_c = sorted(str(work / n) for n in sources if n.endswith(".c"))
+        command = [*shlex.split(compiler), *FLAGS, "-o", str(partial), *sources_c, "-lm"]
+        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        if result.returncode != 0:
+            raise BuildError(f"{' '.join(command)} failed:\n{result.stderr}")
+        os.replace(partial, library)  # atomic: concurrent builders never see a partial file
     return library
+
+
+def _checked(array, name, size, dtype=np.float64):
+    """``array`` if it is a C-contiguous ``dtype`` array of ``size`` entries, else a ValueError."""
+    if not isinstance(array, np.ndarray) or array.dtype != dtype or not array.flags.c_contiguous:
+        raise ValueError(f"{name} must be a C-contiguous numpy array of {np.dtype(dtype).name}")
+    if array.size != size:
+        raise ValueError(f"{name} must hold {size} entries, got {array.size}")
+    return array
 
 
 class CompiledFunction:
@@ -158,10 +178,6 @@ class CompiledFunction:
         sizes = [CASADI_INT() for _ in range(4)]
         getattr(library, f"{name}_work")(*[ctypes.byref(s) for s in sizes])
         self.sz_arg, self.sz_res, self.sz_iw, self.sz_w = (int(s.value) for s in sizes)
-        self._iw = np.zeros(max(self.sz_iw, 1), dtype=np.int64)
-        self._w = np.zeros(max(self.sz_w, 1))
-        self._arg = (REAL_POINTER * max(self.sz_arg, self.n_in))()
-        self._res = (REAL_POINTER * max(self.sz_res, self.n_out))()
 
     @staticmethod
     def _shape(library, symbol, k):
@@ -178,19 +194,37 @@ class CompiledFunction:
         return rows, cols
 
     def bind(self, inputs, outputs):
-        """A zero-argument callable evaluating into ``outputs`` from ``inputs`` (float64 arrays, kept alive)."""
+        """A zero-argument callable evaluating into ``outputs`` from ``inputs``.
+
+        ``inputs`` and ``outputs`` are float64, C-contiguous arrays of the
+        function's sizes (checked), kept alive by the callable.  Every binding
+        has its own pointer arrays and work buffers, so bindings never write
+        into each other's arrays and can run in different threads.
+        """
+        sizes_in = [r * c for r, c in self.shape_in]
+        sizes_out = [r * c for r, c in self.shape_out]
+        if len(inputs) != self.n_in or len(outputs) != self.n_out:
+            raise ValueError(f"{self.name} takes {self.n_in} inputs and {self.n_out} outputs")
         for k, array in enumerate(inputs):
-            self._arg[k] = array.ctypes.data_as(REAL_POINTER)
+            _checked(array, f"{self.name} input {k}", sizes_in[k])
         for k, array in enumerate(outputs):
-            self._res[k] = array.ctypes.data_as(REAL_POINTER)
-        function, arg, res = self._function, self._arg, self._res
-        iw, w = self._iw.ctypes.data_as(INT_POINTER), self._w.ctypes.data_as(REAL_POINTER)
+            _checked(array, f"{self.name} output {k}", sizes_out[k])
+        arg = (REAL_POINTER * max(self.sz_arg, self.n_in))()
+        res = (REAL_POINTER * max(self.sz_res, self.n_out))()
+        for k, array in enumerate(inputs):
+            arg[k] = array.ctypes.data_as(REAL_POINTER)
+        for k, array in enumerate(outputs):
+            res[k] = array.ctypes.data_as(REAL_POINTER)
+        iw_buffer = np.zeros(max(self.sz_iw, 1), dtype=np.int64)
+        w_buffer = np.zeros(max(self.sz_w, 1))
+        function, name = self._function, self.name
+        iw, w = iw_buffer.ctypes.data_as(INT_POINTER), w_buffer.ctypes.data_as(REAL_POINTER)
 
         def evaluate():
             if function(arg, res, iw, w, 0):
-                raise RuntimeError(f"{self.name} returned an error")
+                raise RuntimeError(f"{name} returned an error")
 
-        evaluate.keep_alive = (inputs, outputs)
+        evaluate.keep_alive = (inputs, outputs, arg, res, iw_buffer, w_buffer)
         return evaluate
 
     def __call__(self, *inputs):
@@ -199,8 +233,10 @@ class CompiledFunction:
             raise ValueError(f"{self.name} takes {self.n_in} inputs, got {len(inputs)}")
         arrays = []
         for k, value in enumerate(inputs):
-            array = np.ascontiguousarray(np.asarray(value, dtype=float).reshape(self.shape_in[k], order="F").ravel("F"))
-            arrays.append(array)
+            array = np.asarray(value, dtype=float)
+            if array.size != self.shape_in[k][0] * self.shape_in[k][1]:
+                raise ValueError(f"{self.name} input {k} must hold {self.shape_in[k]} entries, got shape {array.shape}")
+            arrays.append(np.ascontiguousarray(array.reshape(self.shape_in[k], order="F").ravel("F")))
         outputs = [np.zeros(r * c) for r, c in self.shape_out]
         self.bind(arrays, outputs)()
         return [out.reshape(shape, order="F") for out, shape in zip(outputs, self.shape_out)]
@@ -214,9 +250,9 @@ class Driver:
         self._run.restype = ctypes.c_int
         self._run.argtypes = [REAL_POINTER, REAL_POINTER, REAL_POINTER, CASADI_INT, REAL_POINTER, REAL_POINTER,
                               INT_POINTER, REAL_POINTER, INT_POINTER]
-        sizes = [CASADI_INT() for _ in range(3)]
+        sizes = [CASADI_INT() for _ in range(4)]
         library.vrpguide_simulate_sizes(*[ctypes.byref(s) for s in sizes])
-        self.state_size, self.input_size, self.log_size = (int(s.value) for s in sizes)
+        self.state_size, self.input_size, self.log_size, self.parameter_size = (int(s.value) for s in sizes)
         work = [CASADI_INT(), CASADI_INT()]
         if library.vrpguide_simulate_work(*[ctypes.byref(s) for s in work]):
             raise RuntimeError("vrpguide_simulate_work: the argument arrays are larger than compiled for")
@@ -230,11 +266,20 @@ class Driver:
         """Run ``len(inputs)`` periods from ``x`` (updated in place); returns ``(steps, status, bad_index)``.
 
         ``inputs`` (n, input_size), ``states`` (n, state_size) or None, ``log``
-        (n, log_size): C-contiguous float64.  The GIL is released during the call.
+        (n, log_size), ``p`` (parameter_size): C-contiguous float64, checked
+        here, since C trusts them.  The GIL is released during the call.
         """
+        n = inputs.shape[0] if isinstance(inputs, np.ndarray) and inputs.ndim == 2 else -1
+        _checked(inputs, "inputs", max(n, 0) * self.input_size)
+        _checked(x, "x", self.state_size)
+        _checked(p, "p", self.parameter_size)
+        _checked(log, "log", n * self.log_size)
+        if states is not None:
+            _checked(states, "states", n * self.state_size)
         iw, w = workspace
+        _checked(iw, "iw", max(self.sz_iw, 1), np.int64)
+        _checked(w, "w", self.sz_w)
         result = np.zeros(3, dtype=np.int64)
-        n = inputs.shape[0]
         flag = self._run(
             x.ctypes.data_as(REAL_POINTER),
             inputs.ctypes.data_as(REAL_POINTER),
@@ -269,16 +314,36 @@ def load(path, names):
     return Library(path, names)
 
 
+_DEFAULT_LOCK = threading.Lock()
+
+
 @functools.cache
-def default_library():
-    """The library of the committed ``generated/`` sources, built once and cached; None without a compiler."""
+def _default_library():
     from vrpguide import registry
 
     if find_compiler() is None:
-        print(
-            "vrpguide: no C compiler found (install gcc or set CC); using the CasADi virtual machine, ~10x slower",
-            file=sys.stderr,
-        )
-        return None
-    path = build(generated_sources())
-    return load(path, [entry.name for entry in registry.entries()])
+        return None, "no C compiler found (install gcc or set CC)"
+    try:
+        path = build(generated_sources())
+    except BuildError as error:
+        return None, f"building the compiled library failed ({str(error).splitlines()[-1][:200]})"
+    return load(path, [entry.name for entry in registry.entries()]), None
+
+
+def default_library():
+    """The library of the committed ``generated/`` sources, built once and cached; None without one.
+
+    Without a compiler, or when the build fails, a one-line notice says why
+    and callers fall back to the CasADi virtual machine.
+    """
+    with _DEFAULT_LOCK:
+        first = _default_library.cache_info().currsize == 0
+        library, reason = _default_library()
+    if library is None and first:
+        print(f"vrpguide: {reason}; using the CasADi virtual machine, ~15x slower", file=sys.stderr)
+    return library
+
+
+def unavailable_reason():
+    """Why :func:`default_library` is None (or None when it is available)."""
+    return _default_library()[1]

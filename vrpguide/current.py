@@ -30,18 +30,26 @@ BLOCK = 1024  # samples per vectorized block of the first-order recursions
 def first_order_recursion(factor, inputs, initial):
     """``y[k] = factor * y[k-1] + inputs[k]`` with ``y[-1] = initial``, vectorized in blocks.
 
-    Within a block ``y[k] = factor^(k+1) (y[-1] + sum_j factor^-(j+1) inputs[j])``;
-    blocks of ``BLOCK`` samples keep ``factor^-BLOCK`` moderate for ``factor``
-    close to 1, which is the case here (``exp(-h / T)``).
+    Within a block ``y[k] = factor^(k+1) (y[-1] + sum_j factor^-(j+1) inputs[j])``.
+    The block is short enough that ``factor^-block`` stays below ``1e100``
+    (at most ``BLOCK`` samples), so a small ``factor`` (a short time
+    constant) neither overflows nor divides by zero; ``factor = 0`` is the
+    memoryless ``y = inputs``.
     """
-    out = np.empty_like(inputs, dtype=float)
+    inputs = np.asarray(inputs, dtype=float)
+    if not 0.0 <= factor <= 1.0:
+        raise ValueError(f"factor must be in [0, 1], got {factor}")
+    if factor == 0.0:
+        return inputs.copy()
+    block = BLOCK if factor == 1.0 else max(1, min(BLOCK, int(100.0 / -math.log10(factor))))
+    out = np.empty_like(inputs)
     previous = float(initial)
-    for start in range(0, inputs.size, BLOCK):
-        chunk = inputs[start : start + BLOCK]
+    for start in range(0, inputs.size, block):
+        chunk = inputs[start : start + block]
         powers = factor ** np.arange(1, chunk.size + 1)
-        block = powers * (previous + np.cumsum(chunk / powers))
-        out[start : start + chunk.size] = block
-        previous = block[-1]
+        values = powers * (previous + np.cumsum(chunk / powers))
+        out[start : start + chunk.size] = values
+        previous = values[-1]
     return out
 
 

@@ -31,12 +31,16 @@ def _max_abs(values):
 
 
 def event_indices(traj):
-    """Indices where a segment starts: 0 and every switch."""
+    """Indices where a segment starts: 0 and every switch (none for an empty trajectory)."""
+    if traj.steps == 0:
+        return np.zeros(0, dtype=int)
     return np.concatenate([[0], np.flatnonzero(np.diff(traj.segment) != 0) + 1]).astype(int)
 
 
 def _segment_ranges(traj):
     """``(begin, end)`` index ranges of the successive active segments (the segment index only grows)."""
+    if traj.steps == 0:
+        return []
     bounds = list(event_indices(traj)) + [traj.steps]
     return list(zip(bounds[:-1], bounds[1:]))
 
@@ -85,7 +89,10 @@ def segment_metrics(traj, settle_time=SETTLE_TIME):
 
 
 def metrics(traj, settle_time=SETTLE_TIME, threshold=THRESHOLD):
-    """A flat ``dict`` of metrics (JSON-ready), plus ``"segments"`` and ``"convergence_time_s"`` lists."""
+    """A flat ``dict`` of metrics (JSON-ready), plus ``"segments"`` and ``"convergence_time_s"`` lists.
+
+    An empty trajectory (a run stopped at its first step) gives NaN statistics and empty lists.
+    """
     result = {
         "scenario": traj.scenario,
         "seed": traj.seed,

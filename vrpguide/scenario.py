@@ -20,6 +20,7 @@ import numpy as np
 from vrpguide import current as current_models
 from vrpguide import kinematics, parameters, path, validation
 
+MAX_STEPS = 5_000_000  # periods per run: about 2.8 GB of states and log
 CURRENT_KINDS = {
     "none": None,
     "constant": current_models.ConstantCurrent,
@@ -77,6 +78,12 @@ class Scenario:
         if self.initial_varpi is not None:
             validation.scalar(self.initial_varpi, "initial_varpi", unit="m")
         validation.scalar(self.duration, "duration", low=0.0, low_open=True, unit="s")
+        steps = self.duration / self.settings.step
+        if steps < 1 - 1e-9 or steps > MAX_STEPS:
+            raise ValueError(
+                f"duration must span 1 to {MAX_STEPS} steps of {self.settings.step} s, got {self.duration} s "
+                f"({steps:.6g} steps)"
+            )
         for name in ("initial_velocity", "initial_position", "initial_attitude", "initial_actuators"):
             object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
 
@@ -126,8 +133,9 @@ def _field(source, where, build):
 
 
 def _current(table, source):
+    _check_keys(table, set(table), "[current]", source)
     kind = table.get("kind", "none")
-    if kind not in CURRENT_KINDS:
+    if not isinstance(kind, str) or kind not in CURRENT_KINDS:
         raise ScenarioError(f"{source}: [current] kind: must be one of {', '.join(CURRENT_KINDS)}, got {kind!r}")
     model = CURRENT_KINDS[kind]
     if model is None:
@@ -161,6 +169,13 @@ def from_dict(data, source="<scenario>"):
     noise = _field(source, "[noise]", lambda: MeasurementNoise(**noise_table))
     current = _current(data.get("current", {}), source)
     defaults = Scenario.__dataclass_fields__
+    starts = {f"initial_{key}": initial.get(key, defaults[f"initial_{key}"].default) for key in sorted(_INITIAL)}
+    base = Scenario(name="check", path=waypoints, settings=settings)
+    for key in sorted(_INITIAL):
+        _field(source, f"[initial] {key}", lambda: base.replace(**{f"initial_{key}": starts[f"initial_{key}"]}))
+    for key in ("name", "description"):
+        if not isinstance(data.get(key, ""), str):
+            raise ScenarioError(f"{source}: top level: {key} must be a string")
     values = {
         "name": data["name"],
         "description": data.get("description", ""),
@@ -169,20 +184,16 @@ def from_dict(data, source="<scenario>"):
         "settings": settings,
         "noise": noise,
         "current": current,
-        "initial_velocity": initial.get("velocity", defaults["initial_velocity"].default),
-        "initial_position": initial.get("position", defaults["initial_position"].default),
-        "initial_attitude": initial.get("attitude", defaults["initial_attitude"].default),
-        "initial_actuators": initial.get("actuators", defaults["initial_actuators"].default),
-        "initial_varpi": initial.get("varpi"),
+        **starts,
     }
-    return _field(source, "scenario", lambda: Scenario(**values))
+    return _field(source, "top level", lambda: Scenario(**values))
 
 
 def load(file):
     """A :class:`Scenario` from a TOML file."""
     file = pathlib.Path(file)
     try:
-        data = tomllib.loads(file.read_text())
+        data = tomllib.loads(file.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"{file}: not valid TOML: {error}") from error
     return from_dict(data, str(file))
@@ -199,7 +210,7 @@ def builtin(name):
     if name not in builtin_names():
         raise ScenarioError(f"no built-in scenario {name!r}; built-ins: {', '.join(builtin_names())}")
     resource = importlib.resources.files("vrpguide") / "scenarios" / f"{name}.toml"
-    return from_dict(tomllib.loads(resource.read_text()), f"built-in {name}")
+    return from_dict(tomllib.loads(resource.read_text(encoding="utf-8")), f"built-in {name}")
 
 
 def resolve(name_or_file):

@@ -87,7 +87,7 @@ def engine(backend="auto"):
         if library is not None:
             return library.driver
         if backend == "compiled":
-            raise RuntimeError("backend 'compiled' needs a C compiler (install gcc or set CC)")
+            raise RuntimeError(f"backend 'compiled' is not available: {compiled.unavailable_reason()}")
     return VirtualMachineEngine(registry.functions()[registry.STEP])
 
 
@@ -127,9 +127,29 @@ class Workspace:
         self.buffers = runner.workspace()
 
 
+INPUT_LABELS = (
+    "position noise x (m)", "position noise y (m)", "position noise z (m)",
+    "attitude noise phi (rad)", "attitude noise theta (rad)", "attitude noise psi (rad)",
+    "current V_c (m/s)", "current beta_c (rad)", "current w_c (m/s)",
+)
+
+
+def check_inputs(inputs, steps):
+    """Raise unless ``inputs`` is a finite ``(n, 9)`` float64 array with ``n <= steps``; names the first bad entry."""
+    if not isinstance(inputs, np.ndarray) or inputs.ndim != 2 or inputs.shape[1] != closed_loop.INPUT_SIZE:
+        raise ValueError(f"per-step inputs must be an (n, {closed_loop.INPUT_SIZE}) array")
+    if inputs.shape[0] > steps:
+        raise ValueError(f"per-step inputs hold {inputs.shape[0]} steps, more than the workspace's {steps}")
+    bad = np.argwhere(~np.isfinite(inputs))
+    if bad.size:
+        step, column = (int(v) for v in bad[0])
+        raise ValueError(f"per-step input {INPUT_LABELS[column]} is not finite at step {step}: {inputs[step, column]}")
+
+
 def run_periods(scenario, seed, workspace, progress=None, inputs=None, p=None):
     """Run ``scenario`` into ``workspace``; returns ``(steps, status, bad_index, final state, inputs)``."""
-    inputs = exogenous_inputs(scenario, seed) if inputs is None else inputs
+    inputs = exogenous_inputs(scenario, seed) if inputs is None else np.ascontiguousarray(inputs, dtype=float)
+    check_inputs(inputs, workspace.log.shape[0])
     layout = parameters.ParameterLayout()
     p = scenario.settings.pack(scenario.path, layout) if p is None else p
     x = scenario.initial_state()
@@ -197,7 +217,7 @@ def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs
         )
     else:
         detail = f"non-finite {quantity_names()[bad]} at step {steps - 1} (t = {(steps - 1) * h:.2f} s); the run stopped there"
-    final_vehicle = (final[:12] if text != "non_finite" or not kept else states[-1, :12]).copy()
+    final_vehicle = final[:12].copy()  # the driver leaves the last finite state in x
     return trajectory.Trajectory(
         scenario=scenario.name,
         seed=int(seed),

@@ -26,7 +26,7 @@ class Trajectory:
 
     scenario: str
     seed: int
-    step: float
+    step: float  # s between rows: the period h (or a multiple of it once decimated)
     time: np.ndarray  # (N,) s
     state: np.ndarray  # (N, 12) vehicle state
     final_state: np.ndarray  # (12,) after the last period
@@ -80,7 +80,7 @@ class Trajectory:
     @classmethod
     def load(cls, path):
         """Read a trajectory written by :meth:`save`."""
-        with np.load(path) as data:
+        with np.load(path, allow_pickle=False) as data:
             values = {name: data[name] for name in data.files}
         for name in ("scenario", "status", "status_detail"):
             values[name] = str(values[name])
@@ -90,8 +90,11 @@ class Trajectory:
         return cls(**values)
 
     def decimated(self, every):
-        """A copy keeping every ``every``-th row (the final state and the status unchanged)."""
-        changes = {}
+        """A copy keeping every ``every``-th row; its ``step`` is the new row spacing ``every * step``.
+
+        The final state and the status are unchanged.
+        """
+        changes = {"step": self.step * every}
         for name, value in self.arrays().items():
             changes[name] = value if name == "final_state" else value[::every].copy()
         return dataclasses.replace(self, **changes)

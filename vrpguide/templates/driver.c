@@ -13,6 +13,7 @@
 #define NX @NX@
 #define NU @NU@
 #define NLOG @NLOG@
+#define NP @NP@
 
 VRPGUIDE_EXPORT int vrpguide_simulate_work(casadi_int* sz_iw, casadi_int* sz_w) {
   casadi_int sz_arg, sz_res;
@@ -22,10 +23,11 @@ VRPGUIDE_EXPORT int vrpguide_simulate_work(casadi_int* sz_iw, casadi_int* sz_w) 
   return flag;
 }
 
-VRPGUIDE_EXPORT int vrpguide_simulate_sizes(casadi_int* nx, casadi_int* nu, casadi_int* nlog) {
+VRPGUIDE_EXPORT int vrpguide_simulate_sizes(casadi_int* nx, casadi_int* nu, casadi_int* nlog, casadi_int* np) {
   *nx = NX;
   *nu = NU;
   *nlog = NLOG;
+  *np = NP;
   return 0;
 }
 

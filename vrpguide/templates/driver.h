@@ -22,8 +22,8 @@ extern "C" {
 /* Work sizes of vrpguide_simulate: iw and w must hold at least *sz_iw and *sz_w entries. */
 int vrpguide_simulate_work(casadi_int* sz_iw, casadi_int* sz_w);
 
-/* Sizes of the closed-loop state, the per-step input and a log row. */
-int vrpguide_simulate_sizes(casadi_int* nx, casadi_int* nu, casadi_int* nlog);
+/* Sizes of the closed-loop state, the per-step input, a log row and the parameter vector. */
+int vrpguide_simulate_sizes(casadi_int* nx, casadi_int* nu, casadi_int* nlog, casadi_int* np);
 
 /* Runs at most n periods of the closed loop from the state x (updated in place).
  * u: n rows of per-step inputs; p: parameters; states: n rows of the state at the start
