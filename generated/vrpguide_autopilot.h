@@ -42,7 +42,7 @@ int vrpguide_autopilot_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define vrpguide_autopilot_SZ_ARG 5
 #define vrpguide_autopilot_SZ_RES 5
 #define vrpguide_autopilot_SZ_IW 4
-#define vrpguide_autopilot_SZ_W 300
+#define vrpguide_autopilot_SZ_W 630
 void vrpguide_autopilot_casadi_version(int* major, int* minor, int* patch);
 int vrpguide_autopilot_casadi_int_size(void);
 int vrpguide_autopilot_casadi_real_size(void);

@@ -22,7 +22,7 @@
 #define NX 20
 #define NU 9
 #define NLOG 51
-#define NP 315
+#define NP 635
 
 VRPGUIDE_EXPORT int vrpguide_simulate_work(casadi_int* sz_iw, casadi_int* sz_w) {
   casadi_int sz_arg, sz_res;

@@ -42,7 +42,7 @@ int vrpguide_guidance_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define vrpguide_guidance_SZ_ARG 4
 #define vrpguide_guidance_SZ_RES 10
 #define vrpguide_guidance_SZ_IW 4
-#define vrpguide_guidance_SZ_W 300
+#define vrpguide_guidance_SZ_W 630
 void vrpguide_guidance_casadi_version(int* major, int* minor, int* patch);
 int vrpguide_guidance_casadi_int_size(void);
 int vrpguide_guidance_casadi_real_size(void);

@@ -42,7 +42,7 @@ int vrpguide_lyapunov_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define vrpguide_lyapunov_SZ_ARG 4
 #define vrpguide_lyapunov_SZ_RES 5
 #define vrpguide_lyapunov_SZ_IW 4
-#define vrpguide_lyapunov_SZ_W 300
+#define vrpguide_lyapunov_SZ_W 630
 void vrpguide_lyapunov_casadi_version(int* major, int* minor, int* patch);
 int vrpguide_lyapunov_casadi_int_size(void);
 int vrpguide_lyapunov_casadi_real_size(void);

@@ -15,10 +15,8 @@ def _kinematic_closed_loop(vrp, k_p, k_i, speed, k_x, attitude="euler"):
     pose_size = 6 if attitude == "euler" else 7
     state = ca.SX.sym("s", pose_size + 4)
     pose, varpi, integral = state[:pose_size], state[pose_size], state[pose_size + 1 :]
-    law = guidance.guidance_law(
-        pose, varpi, integral, path.segment_position(START, END), ca.DM(vrp), ca.DM(k_p), ca.DM(k_i), speed, k_x,
-        attitude,
-    )
+    point = path.path_point(path.segment_position(START, END), varpi)
+    law = guidance.guidance_law(pose, point, integral, ca.DM(vrp), ca.DM(k_p), ca.DM(k_i), speed, k_x, attitude)
     rate = ca.vertcat(remus100.pose_rate(pose, law.velocity, attitude), law.varpi_rate, law.errors)
     f = ca.Function("kin", [state], [rate, law.errors])
     return lambda s: np.array(f(s)[0]).ravel(), lambda s: np.array(f(s)[1]).ravel()
@@ -71,9 +69,9 @@ def test_lambda1_and_commanded_velocity_of_a_simple_case():
     """On the x axis with the vehicle aligned: lambda_1 = [u_d - kp x_e, -kp y_e, -kp z_e], nu_c by eq. (16)."""
     pose = ca.DM([0.0, 1.0, -2.0, 0, 0, 0])
     varpi = ca.SX.sym("varpi")
+    point = path.path_point(path.segment_position(ca.DM([0, 0, 0]), ca.DM([1, 0, 0])), varpi)
     law = guidance.guidance_law(
-        pose, varpi, ca.DM.zeros(3), path.segment_position(ca.DM([0, 0, 0]), ca.DM([1, 0, 0])),
-        ca.DM([2.0, 0, 0]), ca.DM([0.1, 0.2, 0.3]), ca.DM.zeros(3), 1.5, 0.0,
+        pose, point, ca.DM.zeros(3), ca.DM([2.0, 0, 0]), ca.DM([0.1, 0.2, 0.3]), ca.DM.zeros(3), 1.5, 0.0
     )
     f = ca.Function("g", [varpi], [law.errors, law.lambda1, law.velocity])
     errors, lam, velocity = (np.array(v).ravel() for v in f(1.0))

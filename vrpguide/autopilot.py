@@ -89,14 +89,13 @@ def autopilot_function(
     integral_raw = integral + step * g["errors"] * (1 - frozen)
     varpi_next = varpi + step * g["varpi_rate"]
     count = values["waypoint_count"]
-    _, end, after = path.waypoint_segment(segment, values["segments"], layout.max_waypoints)
-    offset = g["vrp_position"] - end
+    active = path.waypoint_segment(segment, values["segments"], layout.max_waypoints)
+    offset = g["vrp_position"] - active.end
     inside = ca.dot(offset, offset) <= values["acceptance_radius"] ** 2
     last = segment + 2 >= count
     switch = ca.logic_and(inside, ca.logic_not(last))
-    next_chi, next_nu = path.path_angles(after - end)
-    next_rotation = path.path_frame(next_chi, next_nu)
-    old_rotation = path.path_frame(g["path_angles"][0], g["path_angles"][1])
+    next_rotation = path.frame_from_trig(*ca.vertsplit(active.next_trig))
+    old_rotation = path.frame_from_trig(*ca.vertsplit(active.trig))
     # The NED velocity correction K_i z_int carries over a switch (see vrpguide.path).
     turn = next_rotation.T @ old_rotation
     k_i = values["k_i"]

@@ -67,9 +67,8 @@ class Guidance:
 
 def guidance_law(
     pose,
-    varpi,
+    point,
     integral,
-    position_of,
     vrp,
     k_p,
     k_i,
@@ -83,9 +82,10 @@ def guidance_law(
     Parameters
     ----------
     pose : ``[x, y, z, phi, theta, psi]`` or ``[x, y, z, eta_q, eps1, eps2, eps3]``.
-    varpi : the path parameter (symbolic primitive, for the path's derivatives).
+    point : the :class:`~vrpguide.path.PathPoint` of the particle, e.g.
+        ``path.path_point(position_of, varpi)`` for any path given as an
+        expression, or ``Segment.point(varpi)`` on a waypoint segment.
     integral : ``z_int`` (3, m s).
-    position_of : ``varpi -> p_p(varpi)`` (see :mod:`vrpguide.path`).
     vrp : ``E`` (3, m, BODY).
     k_p, k_i : gains of eq. (15b).
     particle_speed : ``u_p`` (m/s).
@@ -98,7 +98,6 @@ def guidance_law(
     """
     rotation = remus100.rotation_of(pose, attitude)
     position = kinematics.vrp_position(pose[0:3], rotation, vrp)
-    point = path.path_point(position_of, varpi)
     errors = path.track_errors(position, point.position, point.rotation)
     desired = desired_surge_speed(particle_speed, tracking_gain, path.along_track_error(errors))
     lambda1 = virtual_control(errors, integral, point.rotation, desired, k_p, k_i)
@@ -112,6 +111,14 @@ def guidance_law(
         velocity=commanded_velocity(rotation, lambda1, vrp, h),
         varpi_rate=path.particle_rate(particle_speed, point.tangent),
     )
+
+
+SEGMENT_INPUT = 9  # [start (3), chi_p, nu_p, cos chi_p, sin chi_p, cos nu_p, sin nu_p]
+
+
+def segment_input(segment):
+    """The ``segment`` input of :func:`guidance_core` from a :class:`~vrpguide.path.Segment`."""
+    return ca.vertcat(segment.start, segment.angles, segment.trig)
 
 
 GUIDANCE_OUTPUTS = (
@@ -128,25 +135,26 @@ GUIDANCE_OUTPUTS = (
 
 
 def guidance_core(layout, handy_method="exact"):
-    """``casadi.Function`` ``(x, p, start, end)`` of the guidance law on the segment ``start -> end``.
+    """``casadi.Function`` ``(x, p, segment)`` of the guidance law on a given straight segment.
 
-    The waypoints of the segment are plain inputs here, so that every
-    derivative (``nu_c_dot`` below, ``V_dot`` in :mod:`vrpguide.lyapunov`) is
-    taken where the segment lookup is out of the way: differentiating through
-    the lookup's interpolant would evaluate its (zero) derivatives in every
-    step.  Outputs and ``x`` as :func:`guidance_function`.
+    ``segment`` is :func:`segment_input` of the active segment.  Its data are
+    plain inputs here, so that every derivative (``nu_c_dot`` below, ``V_dot``
+    in :mod:`vrpguide.lyapunov`) is taken where the segment lookup is out of
+    the way: differentiating through the lookup's interpolant would evaluate
+    its (zero) derivatives in every step.  Outputs and ``x`` as
+    :func:`guidance_function`.
     """
     attitude = remus100.EULER
     x = ca.SX.sym("x", 17)
     p = layout.symbol()
-    start, end = ca.SX.sym("start", 3), ca.SX.sym("end", 3)
+    data = ca.SX.sym("segment", SEGMENT_INPUT)
     values = layout.split(p)
     nu, pose, varpi, integral = x[0:6], x[6:12], x[12], x[13:16]
+    point = path.segment_point(varpi, data[0:3], data[3], data[4], data[5:9])
     law = guidance_law(
         pose,
-        varpi,
+        point,
         integral,
-        path.segment_position(start, end),
         values["vrp"],
         values["k_p"],
         values["k_i"],
@@ -168,9 +176,7 @@ def guidance_core(layout, handy_method="exact"):
         ca.vertcat(law.point.azimuth, law.point.elevation),
         law.desired_speed,
     ]
-    return ca.Function(
-        "guidance_core", [x, p, start, end], outputs, ["x", "p", "start", "end"], [n for n, _ in GUIDANCE_OUTPUTS]
-    )
+    return ca.Function("guidance_core", [x, p, data], outputs, ["x", "p", "segment"], [n for n, _ in GUIDANCE_OUTPUTS])
 
 
 def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
@@ -186,6 +192,6 @@ def guidance_function(layout, handy_method="exact", name="vrpguide_guidance"):
     core = guidance_core(layout, handy_method)
     x = ca.SX.sym("x", 17)
     p = layout.symbol()
-    start, end, _ = path.waypoint_segment(x[16], layout.split(p)["segments"], layout.max_waypoints)
-    outputs = core(x, p, start, end)
+    segment = path.waypoint_segment(x[16], layout.split(p)["segments"], layout.max_waypoints)
+    outputs = core(x, p, segment_input(segment))
     return ca.Function(name, [x, p], outputs, ["x", "p"], [n for n, _ in GUIDANCE_OUTPUTS], {"cse": True})

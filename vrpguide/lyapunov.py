@@ -53,10 +53,10 @@ def state_function(layout=parameters.ParameterLayout(), handy_method="exact", na
     core = guidance.guidance_core(layout, handy_method)
     x = ca.SX.sym("x", 17)
     p = layout.symbol()
-    start, end = ca.SX.sym("start", 3), ca.SX.sym("end", 3)  # the lookup is substituted after differentiating
+    data = ca.SX.sym("segment", guidance.SEGMENT_INPUT)  # the lookup is substituted after differentiating
     values = layout.split(p)
     nu, pose, integral = x[0:6], x[6:12], x[13:16]
-    g = core(x=x, p=p, start=start, end=end)
+    g = core(x=x, p=p, segment=data)
     value = lyapunov_function(g["errors"], integral, values["k_i"])
     variables = ca.vertcat(pose, x[12], integral)
 
@@ -65,7 +65,7 @@ def state_function(layout=parameters.ParameterLayout(), handy_method="exact", na
         return lyapunov_rate_along(value, variables, rates)
 
     formula = lyapunov_rate_formula(g["errors"], values["k_p"], g["desired_speed"], values["particle_speed"])
-    on_segment = ca.Function("lyapunov_core", [x, p, start, end], [value, formula, along(g["velocity"]), along(nu)])
-    segment_start, segment_end, _ = path.waypoint_segment(x[16], values["segments"], layout.max_waypoints)
-    outputs = on_segment(x, p, segment_start, segment_end)
+    on_segment = ca.Function("lyapunov_core", [x, p, data], [value, formula, along(g["velocity"]), along(nu)])
+    segment = path.waypoint_segment(x[16], values["segments"], layout.max_waypoints)
+    outputs = on_segment(x, p, guidance.segment_input(segment))
     return ca.Function(name, [x, p], outputs, ["x", "p"], list(OUTPUTS), {"cse": True})

@@ -26,6 +26,7 @@ Waypoint switching (eq. 30) and the rule for ``varpi`` at a switch:
 """
 
 import dataclasses
+import math
 
 import casadi as ca
 import numpy as np
@@ -154,7 +155,56 @@ def helix_position(radius, climb_per_radian, centre=(0.0, 0.0, 0.0)):
     )
 
 
-SEGMENT_ROW = 9  # per segment k: waypoint k, waypoint k + 1, and the waypoint after (or the extension)
+def frame_from_trig(cos_chi, sin_chi, cos_nu, sin_nu):
+    """``R_p = R_z(chi_p) R_y(nu_p)`` (eqs. 9-10) from the cosines and sines of the path angles."""
+    return ca.vertcat(
+        ca.horzcat(cos_chi * cos_nu, -sin_chi, cos_chi * sin_nu),
+        ca.horzcat(sin_chi * cos_nu, cos_chi, sin_chi * sin_nu),
+        ca.horzcat(-sin_nu, 0, cos_nu),
+    )
+
+
+def segment_point(varpi, start, azimuth, elevation, trig):
+    """The :class:`PathPoint` of a straight segment from its start and its path angles (NED).
+
+    ``trig = [cos chi_p, sin chi_p, cos nu_p, sin nu_p]``.  The same geometry as
+    ``path_point(segment_position(start, end), varpi)``, without recomputing
+    angles that are constant on a segment: ``p_p = start + varpi t`` with the
+    unit tangent ``t = R_p e_1``, and the angles do not change with ``varpi``.
+    """
+    rotation = frame_from_trig(trig[0], trig[1], trig[2], trig[3])
+    tangent = rotation[:, 0]
+    return PathPoint(
+        position=start + varpi * tangent,
+        tangent=tangent,
+        azimuth=azimuth,
+        elevation=elevation,
+        rotation=rotation,
+        azimuth_per_varpi=ca.SX(0),
+        elevation_per_varpi=ca.SX(0),
+    )
+
+
+# A row of the segment table, per segment k: its first waypoint, its last, the waypoint after it (or the
+# extension), its path angles, their cosines and sines, and those of the next segment.
+SEGMENT_FIELDS = (("start", 3), ("end", 3), ("after", 3), ("angles", 2), ("trig", 4), ("next_trig", 4))
+SEGMENT_ROW = sum(size for _, size in SEGMENT_FIELDS)
+
+
+@dataclasses.dataclass(frozen=True)
+class Segment:
+    """The active segment as looked up in the segment table (CasADi expressions, NED)."""
+
+    start: ca.SX
+    end: ca.SX
+    after: ca.SX
+    angles: ca.SX  # [chi_p, nu_p]
+    trig: ca.SX  # [cos chi_p, sin chi_p, cos nu_p, sin nu_p]
+    next_trig: ca.SX  # the same for the segment that follows (or the extension)
+
+    def point(self, varpi):
+        """The :class:`PathPoint` of the particle at ``varpi`` on this segment."""
+        return segment_point(varpi, self.start, self.angles[0], self.angles[1], self.trig)
 
 
 def segment_lookup(max_waypoints):
@@ -172,14 +222,18 @@ def segment_lookup(max_waypoints):
 
 
 def waypoint_segment(segment, table, max_waypoints):
-    """``(start, end, after)`` of the active segment ``k`` (from waypoint ``k`` to ``k + 1``), NED.
+    """The active :class:`Segment` ``k`` (from waypoint ``k`` to ``k + 1``) of the segment table.
 
     ``table`` is :meth:`WaypointPath.segment_table`.  ``after`` continues the
     path past ``end``: the next waypoint, or, on the last segment, the
     extension ``2 end - start`` (so next-segment quantities stay finite and unused).
     """
     row = segment_lookup(max_waypoints)(segment, table)
-    return row[0:3], row[3:6], row[6:9]
+    values, start = {}, 0
+    for name, size in SEGMENT_FIELDS:
+        values[name] = row[start : start + size]
+        start += size
+    return Segment(**values)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -252,16 +306,13 @@ class WaypointPath:
         """Total length of the path (m)."""
         return float(np.sum(self.segment_lengths))
 
-    def segment_angles(self, k):
-        """``(chi_p, nu_p)`` (rad) of segment ``k`` (eq. 8)."""
-        step = self.waypoints[k + 1] - self.waypoints[k]
-        return float(np.arctan2(step[1], step[0])), float(np.arctan2(-step[2], np.hypot(step[0], step[1])))
-
     def segment_table(self, max_waypoints):
-        """The flattened segment table of the parameter vector: row ``k`` is ``[w_k, w_k+1, w_k+2]``.
+        """The flattened segment table of the parameter vector (``SEGMENT_FIELDS`` per row, ``max_waypoints`` rows).
 
-        On the last segment the third waypoint is the extension ``2 w_k+1 - w_k``;
-        rows past the last segment are zero.  ``max_waypoints`` rows.
+        Row ``k``: waypoints ``k``, ``k + 1`` and ``k + 2`` (on the last
+        segment the extension ``2 w_k+1 - w_k``), the angles of segment ``k``
+        (eq. 8) with their cosines and sines, and those of the next segment.
+        Rows past the last segment are zero.  Computed on Python floats.
         """
         if self.count > max_waypoints:
             raise ValueError(
@@ -269,8 +320,27 @@ class WaypointPath:
                 "build a library with a larger max_waypoints"
             )
         table = np.zeros((max_waypoints, SEGMENT_ROW))
-        w = self.waypoints
+        w = [[float(v) for v in row] for row in self.waypoints]
         for k in range(self.count - 1):
-            after = w[k + 2] if k + 2 < self.count else 2 * w[k + 1] - w[k]
-            table[k] = np.concatenate([w[k], w[k + 1], after])
+            after = w[k + 2] if k + 2 < self.count else [2 * b - a for a, b in zip(w[k], w[k + 1])]
+            chi, nu = _angles(w[k], w[k + 1])
+            next_chi, next_nu = _angles(w[k + 1], after)
+            table[k] = [
+                *w[k], *w[k + 1], *after, chi, nu,
+                *_trig(chi, nu), *_trig(next_chi, next_nu),
+            ]
         return table.ravel()
+
+    def segment_angles(self, k):
+        """``(chi_p, nu_p)`` (rad) of segment ``k`` (eq. 8)."""
+        return _angles(self.waypoints[k], self.waypoints[k + 1])
+
+
+def _angles(start, end):
+    """``(chi_p, nu_p)`` of the straight segment ``start -> end`` (eq. 8), on Python floats."""
+    dx, dy, dz = (float(b) - float(a) for a, b in zip(start, end))
+    return math.atan2(dy, dx), math.atan2(-dz, math.hypot(dx, dy))
+
+
+def _trig(chi, nu):
+    return math.cos(chi), math.sin(chi), math.cos(nu), math.sin(nu)
