@@ -12,8 +12,16 @@ PNG = b"\x89PNG\r\n\x1a\n"
 def test_simulate_writes_trajectory_metrics_and_figures(tmp_path, capsys):
     assert cli.main(["simulate", "paper-current", "--out", str(tmp_path), "--json", "--duration", "120"]) == 0
     values = json.loads(capsys.readouterr().out)
-    for key in ("status", "steps", "wall_s", "rms_cross_track_m", "rms_vertical_track_m", "rms_along_track_m",
-                "max_abs_cross_track_m", "max_abs_vertical_track_m"):
+    for key in (
+        "status",
+        "steps",
+        "wall_s",
+        "rms_cross_track_m",
+        "rms_vertical_track_m",
+        "rms_along_track_m",
+        "max_abs_cross_track_m",
+        "max_abs_vertical_track_m",
+    ):
         assert key in values
     assert values["status"] == "time_limit" and values["steps"] == 2400
     for name in ("positions.png", "track_errors.png", "pitch_yaw.png", "path_3d.png", "actuators.png"):
@@ -29,8 +37,24 @@ def test_simulate_text_output(capsys):
 
 
 def test_simulate_batch(tmp_path, capsys):
-    assert cli.main(["simulate", "paper-ideal", "--runs", "3", "--seed", "5", "--duration", "20", "--json",
-                     "--out", str(tmp_path)]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "paper-ideal",
+                "--runs",
+                "3",
+                "--seed",
+                "5",
+                "--duration",
+                "20",
+                "--json",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     assert summary["runs"] == 3 and summary["status_counts"] == {"time_limit": 3}
     runs = json.loads((tmp_path / "batch_metrics.json").read_text())["runs"]

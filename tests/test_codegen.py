@@ -52,14 +52,16 @@ def test_regeneration_is_byte_identical_in_a_fresh_process(tmp_path):
 def test_check_names_stale_and_missing_files(tmp_path):
     for path in GENERATED.glob("*.[ch]"):
         shutil.copy(path, tmp_path / path.name)
-    ok = subprocess.run([sys.executable, "-m", "codegen", "--check", "--out", str(tmp_path)], cwd=ROOT,
-                        capture_output=True, text=True)
+    ok = subprocess.run(
+        [sys.executable, "-m", "codegen", "--check", "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True
+    )
     assert ok.returncode == 0, ok.stdout
     with open(tmp_path / "vrpguide_guidance.c", "a") as stale:
         stale.write("/* edited */\n")
     (tmp_path / "vrpguide_lyapunov.h").unlink()
-    result = subprocess.run([sys.executable, "-m", "codegen", "--check", "--out", str(tmp_path)], cwd=ROOT,
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "codegen", "--check", "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True
+    )
     assert result.returncode == 1
     assert "stale: vrpguide_guidance.c" in result.stdout and "missing: vrpguide_lyapunov.h" in result.stdout
     assert "run `python -m codegen`" in result.stdout
@@ -83,9 +85,13 @@ def test_only_vrpguide_symbols_are_exported(library):
     nm = shutil.which("nm")
     if nm is None:
         pytest.skip("nm not available")
-    listing = subprocess.run([nm, "-D", "--defined-only", str(library.path)], capture_output=True, text=True, check=True)
+    listing = subprocess.run(
+        [nm, "-D", "--defined-only", str(library.path)], capture_output=True, text=True, check=True
+    )
     symbols = [line.split()[-1] for line in listing.stdout.splitlines() if line.strip()]
-    assert symbols and all(s.startswith("vrpguide_") for s in symbols), [s for s in symbols if not s.startswith("vrpguide_")]
+    assert symbols and all(s.startswith("vrpguide_") for s in symbols), [
+        s for s in symbols if not s.startswith("vrpguide_")
+    ]
 
 
 @requires_compiler

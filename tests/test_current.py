@@ -28,7 +28,9 @@ def test_mss_profile_equals_a_literal_port_of_its_loop():
         t = k * h
         speed = math.exp(-h * 0.05) * speed + (1 - math.exp(-h * 0.05)) * 0.65 if t > 800 else 0.5
         direction = (
-            math.exp(-h * 0.1) * direction + (1 - math.exp(-h * 0.1)) * math.radians(160) if t > 500 else math.radians(150)
+            math.exp(-h * 0.1) * direction + (1 - math.exp(-h * 0.1)) * math.radians(160)
+            if t > 500
+            else math.radians(150)
         )
         direction += noise[1, k] / 1000
         speed += 0.002 * noise[0, k]

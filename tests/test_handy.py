@@ -85,10 +85,15 @@ def test_as_printed_loop_start_reads_a_row_that_does_not_exist():
     """With heave actuated and not controlled, the printed i = 3:6 loop reads Sigma(0, j)."""
     with pytest.raises(ValueError, match=r"reads Sigma\(0, 2\)"):
         handy.handy_matrix(
-            [1.0, 0, 0], controlled_dofs=(1, 1, 0, 0, 0, 0), actuated_dofs=(1, 0, 1, 0, 0, 1),
+            [1.0, 0, 0],
+            controlled_dofs=(1, 1, 0, 0, 0, 0),
+            actuated_dofs=(1, 0, 1, 0, 0, 1),
             method="algorithm1-as-printed",
         )
     # The corrected loop starts at i = 4 and is unaffected.
-    h = _np(handy.handy_matrix([1.0, 0, 0], controlled_dofs=(1, 1, 0, 0, 0, 0), actuated_dofs=(1, 0, 1, 0, 0, 1),
-                               method="algorithm1"))
+    h = _np(
+        handy.handy_matrix(
+            [1.0, 0, 0], controlled_dofs=(1, 1, 0, 0, 0, 0), actuated_dofs=(1, 0, 1, 0, 0, 1), method="algorithm1"
+        )
+    )
     assert h[5, 1] == 1.0

@@ -32,14 +32,23 @@ def installed(tmp_path_factory):
     wheels, site, source = folder / "wheels", folder / "site", folder / "source"
     # Build from a copy, so that the checkout gets no build/ or egg-info folders.
     for name in ("pyproject.toml", "README.md", "LICENSE"):
-        shutil.copy(ROOT / name, source / name) if source.exists() else (source.mkdir(), shutil.copy(ROOT / name, source / name))
+        shutil.copy(ROOT / name, source / name) if source.exists() else (
+            source.mkdir(),
+            shutil.copy(ROOT / name, source / name),
+        )
     for name in ("vrpguide", "generated"):
         shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns("__pycache__"))
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(source)],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(source)],
+        check=True,
+        capture_output=True,
+    )
     wheel = next(wheels.glob("vrpguide-*.whl"))
-    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(site), str(wheel)],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(site), str(wheel)],
+        check=True,
+        capture_output=True,
+    )
     return folder, wheel, site
 
 
@@ -58,8 +67,9 @@ def test_installed_package_simulates(installed, backend):
         pytest.skip("no C compiler")
     folder, _, site = installed
     env = dict(os.environ, VRPGUIDE_BUILD_DIR=str(folder / "cache"))
-    result = subprocess.run([sys.executable, "-c", SCRIPT, str(site), backend], cwd=folder, env=env,
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-c", SCRIPT, str(site), backend], cwd=folder, env=env, capture_output=True, text=True
+    )
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("ok")
     if backend == "compiled":

@@ -12,9 +12,7 @@ def _np(expr):
 
 
 def _random_angles(rng, n=50):
-    return np.column_stack(
-        [rng.uniform(-np.pi, np.pi, n), rng.uniform(-1.5, 1.5, n), rng.uniform(-np.pi, np.pi, n)]
-    )
+    return np.column_stack([rng.uniform(-np.pi, np.pi, n), rng.uniform(-1.5, 1.5, n), rng.uniform(-np.pi, np.pi, n)])
 
 
 def test_rotation_is_orthonormal(rng):
@@ -26,9 +24,7 @@ def test_rotation_is_orthonormal(rng):
 
 def test_rotation_is_zyx_product(rng):
     for phi, theta, psi in _random_angles(rng, 10):
-        expected = (
-            _np(kinematics.rotation_z(psi)) @ _np(kinematics.rotation_y(theta)) @ _np(kinematics.rotation_x(phi))
-        )
+        expected = _np(kinematics.rotation_z(psi)) @ _np(kinematics.rotation_y(theta)) @ _np(kinematics.rotation_x(phi))
         np.testing.assert_allclose(_np(kinematics.euler_rotation(phi, theta, psi)), expected, atol=1e-14)
 
 

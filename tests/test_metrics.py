@@ -38,7 +38,9 @@ def test_rms_max_settled_and_convergence(base):
     expected_first = 5.0 * math.log(math.sqrt(5) / 0.25)
     expected_second = 10.0 * math.log(0.5 * math.sqrt(5) / 0.25)
     times = values["convergence_time_s"]
-    assert times[0] == pytest.approx(expected_first, abs=base.step) and times[1] == pytest.approx(expected_second, abs=base.step)
+    assert times[0] == pytest.approx(expected_first, abs=base.step) and times[1] == pytest.approx(
+        expected_second, abs=base.step
+    )
     settled = metrics.settled_mask(traj, 90.0)
     assert settled.sum() == (n // 2 - 1800) * 2
     assert values["settled_max_abs_cross_track_m"] == pytest.approx(2 * 0.5 * math.exp(-9.0), rel=1e-9)
@@ -59,8 +61,16 @@ def test_saturation_time(base):
 
 def test_metrics_of_a_real_run(base):
     values = metrics.metrics(base)
-    for key in ("rms_cross_track_m", "rms_vertical_track_m", "rms_along_track_m", "max_abs_cross_track_m",
-                "max_abs_vertical_track_m", "status", "steps", "wall_s"):
+    for key in (
+        "rms_cross_track_m",
+        "rms_vertical_track_m",
+        "rms_along_track_m",
+        "max_abs_cross_track_m",
+        "max_abs_vertical_track_m",
+        "status",
+        "steps",
+        "wall_s",
+    ):
         assert key in values
     assert values["max_abs_cross_track_m"] >= 2.0 - 1e-9  # the initial 2 m offset
     assert values["rms_rudder_rad"] > 0 and 1000 < values["mean_abs_propeller_rpm"] < 1525

@@ -28,7 +28,9 @@ def test_helix_frame_against_finite_differences(rng):
         position, tangent, rotation, s_p, chi, nu = (np.array(v) for v in f(w, rate))
         plus, minus = f(w + h, rate), f(w - h, rate)
         # p_p' by central difference; R_p's x axis is the unit tangent (eqs. 8-10).
-        np.testing.assert_allclose(tangent.ravel(), (np.array(plus[0]) - np.array(minus[0])).ravel() / (2 * h), atol=1e-7)
+        np.testing.assert_allclose(
+            tangent.ravel(), (np.array(plus[0]) - np.array(minus[0])).ravel() / (2 * h), atol=1e-7
+        )
         np.testing.assert_allclose(rotation[:, 0], tangent.ravel() / np.linalg.norm(tangent), atol=1e-14)
         np.testing.assert_allclose(rotation.T @ rotation, np.eye(3), atol=1e-14)
         # d/dt R_p^T = S_p R_p^T (eq. 21 corrected) with varpi_dot = rate.

@@ -59,7 +59,10 @@ def test_toml_file(tmp_path):
 @pytest.mark.parametrize(
     "edit, message",
     [
-        (("acceptance_radius = 4.0", "acceptance_radius = 400.0"), r"\[path\]: acceptance_radius must be smaller than half"),
+        (
+            ("acceptance_radius = 4.0", "acceptance_radius = 400.0"),
+            r"\[path\]: acceptance_radius must be smaller than half",
+        ),
         (("vrp = [2.0, 0.0, 0.0]", "vrp = [0.0, 0.0, 0.0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be > 0"),
         (("vrp = [2.0, 0.0, 0.0]", "vrp = [2.0, nan, 0.0]"), r"\[guidance\]: vrp\[1\] \(eps_y\) must be finite"),
         (("k_i = [0.01, 0.02, 0.02]", "k_i = [0.01, -0.02, 0.02]"), r"\[guidance\]: k_i\[1\] \(y_e\) must be >= 0"),
@@ -70,8 +73,14 @@ def test_toml_file(tmp_path):
         (("speed = 0.3", "speed = -0.3"), r"\[current\]: current speed must be a finite number >= 0"),
         (("speed = 0.3", "speeed = 0.3"), r"\[current\]: unknown field 'speeed'"),
         (("velocity = [1.5, 0, 0, 0, 0, 0]", "velocity = [1.5, 0, 0]"), r"initial_velocity must be a vector with 6"),
-        (("velocity = [1.5, 0, 0, 0, 0, 0]", "attitude = [0, 1.5707963267948966, 0]"), r"initial_attitude\[1\] \(theta\)"),
-        (("[[0.0, 0.0, 0.0], [100.0, 0.0, 5.0]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]"), r"\[path\]: waypoints 0 and 1 are coincident"),
+        (
+            ("velocity = [1.5, 0, 0, 0, 0, 0]", "attitude = [0, 1.5707963267948966, 0]"),
+            r"initial_attitude\[1\] \(theta\)",
+        ),
+        (
+            ("[[0.0, 0.0, 0.0], [100.0, 0.0, 5.0]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]"),
+            r"\[path\]: waypoints 0 and 1 are coincident",
+        ),
         (('name = "custom"', 'nom = "custom"'), r"top level: unknown field 'nom'"),
         (("duration = 30.0", "duration = [30"), "not valid TOML"),
         (("duration = 30.0", "duration = 0.01"), r"duration must span 1 to 5000000 steps"),

@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from vrpguide import batch, closed_loop, compiled, current, path, remus100, scenario, simulate, trajectory
+from vrpguide import batch, closed_loop, compiled, current, path, scenario, simulate, trajectory
 
 requires_compiler = pytest.mark.skipif(compiled.find_compiler() is None, reason="no C compiler")
 
@@ -178,8 +178,9 @@ def test_a_non_finite_value_stops_the_run_and_is_named(backend):
     runner = simulate.engine(backend)
     workspace = simulate.Workspace(runner, case.steps)
     x = case.initial_state()
-    steps, status, bad = runner.run(x, inputs, case.settings.pack(case.path), workspace.states, workspace.log,
-                                    workspace.buffers)
+    steps, status, bad = runner.run(
+        x, inputs, case.settings.pack(case.path), workspace.states, workspace.log, workspace.buffers
+    )
     assert steps == 51 and status == 3
     # The log of step 50 is finite (computed at its start); the state after it is the first NaN.
     assert np.all(np.isfinite(workspace.log[50])) and 0 <= bad < runner.state_size
@@ -229,8 +230,9 @@ def test_an_empty_run_has_metrics():
     inputs = simulate.exogenous_inputs(case, 0)
     inputs[0, 0] = math.nan  # non-finite at the very first step
     x = case.initial_state()
-    steps, status, bad = runner.run(x, inputs, case.settings.pack(case.path), workspace.states, workspace.log,
-                                    workspace.buffers)
+    steps, status, bad = runner.run(
+        x, inputs, case.settings.pack(case.path), workspace.states, workspace.log, workspace.buffers
+    )
     traj = simulate.make_trajectory(case, 0, workspace, steps, status, bad, x, inputs, 0.0)
     values = metrics.metrics(traj)
     assert traj.steps == 0 and values["steps"] == 0 and values["convergence_time_s"] == []

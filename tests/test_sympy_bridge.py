@@ -46,9 +46,7 @@ def test_constraints_as_square_rules():
     assert not sympy_bridge.is_identically_zero(norm + q[1], rule)
 
 
-@pytest.mark.parametrize(
-    "expr", [sympy.sqrt(a**2) - a, sympy.atan2(a, b), sympy.Abs(a) - a, sympy.exp(a) - 1 - a]
-)
+@pytest.mark.parametrize("expr", [sympy.sqrt(a**2) - a, sympy.atan2(a, b), sympy.Abs(a) - a, sympy.exp(a) - 1 - a])
 def test_outside_the_decidable_class_is_refused(expr):
     with pytest.raises(ValueError, match="not decided exactly"):
         sympy_bridge.is_identically_zero(expr)

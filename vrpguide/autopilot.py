@@ -103,7 +103,9 @@ def autopilot_function(
     rotated = ca.if_else(k_i > 0, correction / ca.if_else(k_i > 0, k_i, 1.0), turn @ integral_raw)
     limit = values["integral_limit"]
     integral_next = ca.fmin(ca.fmax(ca.if_else(switch, rotated, integral_raw), -limit), limit)
-    x_next = ca.vertcat(ca.if_else(switch, ca.dot(next_rotation[:, 0], offset), varpi_next), integral_next, segment + switch)
+    x_next = ca.vertcat(
+        ca.if_else(switch, ca.dot(next_rotation[:, 0], offset), varpi_next), integral_next, segment + switch
+    )
 
     # Bad input never becomes finite commands: a non-finite measurement or path state, or a segment
     # outside the path, gives STATUS_INVALID, NaN commands and an unchanged path state.

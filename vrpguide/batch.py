@@ -45,8 +45,13 @@ class BatchResult:
             "status_counts": statuses,
             "steps_total": int(sum(row["steps"] for row in self.metrics)),
         }
-        for key in ("rms_along_track_m", "rms_cross_track_m", "rms_vertical_track_m",
-                    "max_abs_cross_track_m", "max_abs_vertical_track_m"):
+        for key in (
+            "rms_along_track_m",
+            "rms_cross_track_m",
+            "rms_vertical_track_m",
+            "max_abs_cross_track_m",
+            "max_abs_vertical_track_m",
+        ):
             values = np.array([row[key] for row in self.metrics], dtype=float)
             result[f"mean_{key}"] = float(np.nanmean(values))
             result[f"p95_{key}"] = float(np.nanpercentile(values, 95))
@@ -78,7 +83,15 @@ def simulate_batch(scenario, runs, seed=0, threads=None, keep_every=None, backen
         start = time.perf_counter()
         steps, status, bad, final, inputs = simulate.run_periods(scenario, run_seed, local.workspace, p=p)
         traj = simulate.make_trajectory(
-            scenario, run_seed, local.workspace, steps, status, bad, final, inputs, time.perf_counter() - start,
+            scenario,
+            run_seed,
+            local.workspace,
+            steps,
+            status,
+            bad,
+            final,
+            inputs,
+            time.perf_counter() - start,
             copy=False,
         )
         kept = traj.decimated(int(keep_every)) if keep_every else None
@@ -89,8 +102,13 @@ def simulate_batch(scenario, runs, seed=0, threads=None, keep_every=None, backen
         from tqdm import tqdm
         import sys
 
-        bar = tqdm(total=len(seeds), desc=f"{scenario.name} x{len(seeds)}", unit="run",
-                   disable=not sys.stderr.isatty(), leave=False)
+        bar = tqdm(
+            total=len(seeds),
+            desc=f"{scenario.name} x{len(seeds)}",
+            unit="run",
+            disable=not sys.stderr.isatty(),
+            leave=False,
+        )
     start = time.perf_counter()
     results = [None] * len(seeds)
     with concurrent.futures.ThreadPoolExecutor(max_workers=threads) as pool:

@@ -115,9 +115,17 @@ def format_report(result):
         ("compiled_call_us_per_step", "compiled step (ctypes call per step)", "us"),
         ("vm_us_per_step", "CasADi virtual machine step (Function.buffer)", "us"),
         ("vm_over_compiled", "virtual machine / compiled", "x"),
-        ("paper_run_wall_s", f"{PAPER_RUN_SECONDS:.0f} s run, {result.get('paper_run_steps', 0)} steps, with logging", "s"),
-        ("batch_wall_s", f"batch of {result.get('batch_runs', 0)} x {result.get('batch_scenario', '')} on "
-                         f"{result.get('batch_threads', 0)} threads", "s"),
+        (
+            "paper_run_wall_s",
+            f"{PAPER_RUN_SECONDS:.0f} s run, {result.get('paper_run_steps', 0)} steps, with logging",
+            "s",
+        ),
+        (
+            "batch_wall_s",
+            f"batch of {result.get('batch_runs', 0)} x {result.get('batch_scenario', '')} on "
+            f"{result.get('batch_threads', 0)} threads",
+            "s",
+        ),
         ("batch_runs_per_s", "batch throughput", "runs/s"),
     )
     for key, label, unit in rows:

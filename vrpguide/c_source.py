@@ -47,7 +47,9 @@ def casadi_source(functions, stem):
         generator.add(function)
     with tempfile.TemporaryDirectory() as directory:
         generator.generate(directory + "/")
-        return {name: (pathlib.Path(directory) / name).read_text(encoding="utf-8") for name in (f"{stem}.c", f"{stem}.h")}
+        return {
+            name: (pathlib.Path(directory) / name).read_text(encoding="utf-8") for name in (f"{stem}.c", f"{stem}.h")
+        }
 
 
 def module_source(module, functions, summaries):

@@ -75,8 +75,10 @@ def _simulate(args):
         if args.json:
             print(_dump(summary))
         else:
-            print(f"{summary['runs']} runs of {case.name} in {summary['wall_s']:.2f} s "
-                  f"({summary['runs_per_s']:.1f} runs/s on {summary['threads']} threads): {summary['status_counts']}")
+            print(
+                f"{summary['runs']} runs of {case.name} in {summary['wall_s']:.2f} s "
+                f"({summary['runs_per_s']:.1f} runs/s on {summary['threads']} threads): {summary['status_counts']}"
+            )
             for key in ("rms_cross_track_m", "rms_vertical_track_m", "max_abs_cross_track_m"):
                 print(f"  {key:28s} mean {summary['mean_' + key]:.4g} m, 95th percentile {summary['p95_' + key]:.4g} m")
         return 0 if all(row["status"] in ("complete", "time_limit") for row in outcome.metrics) else 1

@@ -107,4 +107,3 @@ def step_function(
         ["x_next", "log"],
         {"cse": True},
     )
-

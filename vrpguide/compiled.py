@@ -248,8 +248,17 @@ class Driver:
     def __init__(self, library):
         self._run = library.vrpguide_simulate
         self._run.restype = ctypes.c_int
-        self._run.argtypes = [REAL_POINTER, REAL_POINTER, REAL_POINTER, CASADI_INT, REAL_POINTER, REAL_POINTER,
-                              INT_POINTER, REAL_POINTER, INT_POINTER]
+        self._run.argtypes = [
+            REAL_POINTER,
+            REAL_POINTER,
+            REAL_POINTER,
+            CASADI_INT,
+            REAL_POINTER,
+            REAL_POINTER,
+            INT_POINTER,
+            REAL_POINTER,
+            INT_POINTER,
+        ]
         sizes = [CASADI_INT() for _ in range(4)]
         library.vrpguide_simulate_sizes(*[ctypes.byref(s) for s in sizes])
         self.state_size, self.input_size, self.log_size, self.parameter_size = (int(s.value) for s in sizes)

@@ -112,9 +112,7 @@ class MssCurrentProfile:
         times = np.arange(steps) * step
         noise = rng.standard_normal((2, steps))
         speed = self._profile(times, step, 0.5, 0.65, 800.0, 0.05, 0.002 * noise[0])
-        direction = self._profile(
-            times, step, math.radians(150.0), math.radians(160.0), 500.0, 0.1, noise[1] / 1000.0
-        )
+        direction = self._profile(times, step, math.radians(150.0), math.radians(160.0), 500.0, 0.1, noise[1] / 1000.0)
         return np.column_stack([speed, direction, np.full(steps, 0.1)])
 
     @staticmethod

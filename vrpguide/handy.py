@@ -125,7 +125,9 @@ def _algorithm1(vrp, controlled, actuated, as_printed):
     eps_x = vrp[0]
     value = _numeric_value(eps_x)
     if value is not None and value == 0.0:
-        raise ValueError("vrp[0] (eps_x) must be non-zero for Algorithm 1: the VRP must lie ahead of or behind the origin")
+        raise ValueError(
+            "vrp[0] (eps_x) must be non-zero for Algorithm 1: the VRP must lie ahead of or behind the origin"
+        )
     offsets = [_numeric_value(vrp[k]) for k in (1, 2)]
     if any(v is not None and v != 0.0 for v in offsets):
         warnings.warn(

@@ -150,9 +150,7 @@ def helix_position(radius, climb_per_radian, centre=(0.0, 0.0, 0.0)):
     (z decreasing).  A regular path whose frame turns and tilts continuously.
     """
     centre = ca.DM(centre)
-    return lambda varpi: centre + ca.vertcat(
-        radius * ca.cos(varpi), radius * ca.sin(varpi), -climb_per_radian * varpi
-    )
+    return lambda varpi: centre + ca.vertcat(radius * ca.cos(varpi), radius * ca.sin(varpi), -climb_per_radian * varpi)
 
 
 def frame_from_trig(cos_chi, sin_chi, cos_nu, sin_nu):
@@ -261,7 +259,9 @@ class WaypointPath:
         try:
             points = np.array(self.waypoints, dtype=float)
         except (TypeError, ValueError) as error:
-            raise ValueError(f"waypoints must be an (n, 3) array of NED positions (m), got {self.waypoints!r}") from error
+            raise ValueError(
+                f"waypoints must be an (n, 3) array of NED positions (m), got {self.waypoints!r}"
+            ) from error
         if points.ndim != 2 or points.shape[1] != 3:
             raise ValueError(f"waypoints must be an (n, 3) array of NED positions (m), got shape {points.shape}")
         if points.shape[0] < 2:
@@ -326,8 +326,13 @@ class WaypointPath:
             chi, nu = _angles(w[k], w[k + 1])
             next_chi, next_nu = _angles(w[k + 1], after)
             table[k] = [
-                *w[k], *w[k + 1], *after, chi, nu,
-                *_trig(chi, nu), *_trig(next_chi, next_nu),
+                *w[k],
+                *w[k + 1],
+                *after,
+                chi,
+                nu,
+                *_trig(chi, nu),
+                *_trig(next_chi, next_nu),
             ]
         return table.ravel()
 

@@ -65,7 +65,9 @@ def positions(traj, waypoints):
 def track_errors(traj):
     """Along-, cross- and vertical-track errors over time (Figs 5 and 9)."""
     figure, axes = _figure(3, 2.2)
-    for k, (ax, label) in enumerate(zip(axes, ("x_e along-track (m)", "y_e cross-track (m)", "z_e vertical-track (m)"))):
+    for k, (ax, label) in enumerate(
+        zip(axes, ("x_e along-track (m)", "y_e cross-track (m)", "z_e vertical-track (m)"))
+    ):
         ax.plot(traj.time, traj.errors[:, k], color=BLUE, linewidth=0.9)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)

@@ -222,4 +222,6 @@ def resolve(name_or_file):
         if not candidate.is_file():
             raise ScenarioError(f"{name_or_file}: no such file")
         return load(candidate)
-    raise ScenarioError(f"{name_or_file!r} is neither a built-in scenario ({', '.join(builtin_names())}) nor a TOML file")
+    raise ScenarioError(
+        f"{name_or_file!r} is neither a built-in scenario ({', '.join(builtin_names())}) nor a TOML file"
+    )

@@ -43,7 +43,10 @@ class VirtualMachineEngine:
 
     def workspace(self):
         buffer, evaluate = self.function.buffer()
-        arrays = [np.zeros(self.function.nnz_in(k)) for k in range(3)] + [np.zeros(self.state_size), np.zeros(self.log_size)]
+        arrays = [np.zeros(self.function.nnz_in(k)) for k in range(3)] + [
+            np.zeros(self.state_size),
+            np.zeros(self.log_size),
+        ]
         for k in range(3):
             buffer.set_arg(k, memoryview(arrays[k]))
         buffer.set_res(0, memoryview(arrays[3]))
@@ -128,9 +131,15 @@ class Workspace:
 
 
 INPUT_LABELS = (
-    "position noise x (m)", "position noise y (m)", "position noise z (m)",
-    "attitude noise phi (rad)", "attitude noise theta (rad)", "attitude noise psi (rad)",
-    "current V_c (m/s)", "current beta_c (rad)", "current w_c (m/s)",
+    "position noise x (m)",
+    "position noise y (m)",
+    "position noise z (m)",
+    "attitude noise phi (rad)",
+    "attitude noise theta (rad)",
+    "attitude noise psi (rad)",
+    "current V_c (m/s)",
+    "current beta_c (rad)",
+    "current w_c (m/s)",
 )
 
 
@@ -205,18 +214,19 @@ def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs
     top = closed_loop.log_slices()
     sub = closed_loop.log_slices(autopilot.LOG)
     pilot = log[:, top["autopilot"]]
+    where = f"step {steps - 1} (t = {(steps - 1) * h:.2f} s)"
     if text == "complete":
-        detail = f"the VRP entered the sphere of acceptance of the last waypoint at step {steps - 1} (t = {(steps - 1) * h:.2f} s)"
+        detail = f"the VRP entered the sphere of acceptance of the last waypoint at {where}"
     elif text == "time_limit":
         detail = f"time limit of {scenario.duration} s reached after {steps} steps"
     elif text == "diverged":
         size = float(np.linalg.norm(workspace.log[steps - 1, top["errors"]]))
         detail = (
-            f"diverged at step {steps - 1} (t = {(steps - 1) * h:.2f} s): |eps| = {size:.4g} m exceeds "
+            f"diverged at {where}: |eps| = {size:.4g} m exceeds "
             f"divergence_limit = {scenario.settings.divergence_limit} m"
         )
     else:
-        detail = f"non-finite {quantity_names()[bad]} at step {steps - 1} (t = {(steps - 1) * h:.2f} s); the run stopped there"
+        detail = f"non-finite {quantity_names()[bad]} at {where}; the run stopped there"
     final_vehicle = final[:12].copy()  # the driver leaves the last finite state in x
     return trajectory.Trajectory(
         scenario=scenario.name,

@@ -96,7 +96,9 @@ def to_sympy(function, inputs):
         sparsity = function.sparsity_in(k)
         dense_inputs.append([matrix[r, c] for r, c in zip(sparsity.row(), sparsity.get_col())])
     outputs = [sympy.zeros(*function.size_out(k)) for k in range(function.n_out())]
-    out_sparsity = [(function.sparsity_out(k).row(), function.sparsity_out(k).get_col()) for k in range(function.n_out())]
+    out_sparsity = [
+        (function.sparsity_out(k).row(), function.sparsity_out(k).get_col()) for k in range(function.n_out())
+    ]
     work = {}
     for k in range(function.n_instructions()):
         op = function.instruction_id(k)
@@ -157,7 +159,9 @@ def reduced_numerator(expr, square_rules=()):
     """
     expr, pairs = _trigonometric_symbols(sympy.sympify(expr))
     if expr.has(sympy.atan2, sympy.Abs, sympy.Min, sympy.Max, sympy.Piecewise, sympy.exp, sympy.log, sympy.sign):
-        raise ValueError("expression contains a non-algebraic function (atan2, abs, min, max, ...): not decided exactly")
+        raise ValueError(
+            "expression contains a non-algebraic function (atan2, abs, min, max, ...): not decided exactly"
+        )
     if any(isinstance(a, sympy.Pow) and not a.exp.is_Integer for a in expr.atoms(sympy.Pow)):
         raise ValueError("expression contains a non-integer power: not decided exactly")
     numerator = sympy.expand(sympy.numer(sympy.together(expr)))

@@ -63,7 +63,11 @@ class Trajectory:
 
     def arrays(self):
         """``{name: array}`` of every array field (for saving)."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if isinstance(getattr(self, f.name), np.ndarray)}
+        return {
+            f.name: getattr(self, f.name)
+            for f in dataclasses.fields(self)
+            if isinstance(getattr(self, f.name), np.ndarray)
+        }
 
     def save(self, path):
         """Write the trajectory to ``path`` as a compressed ``.npz`` (arrays plus the scalar fields)."""

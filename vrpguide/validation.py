@@ -48,8 +48,9 @@ def scalar(value, name, low=-math.inf, high=math.inf, low_open=False, high_open=
     below = number <= low if low_open else number < low
     above = number >= high if high_open else number > high
     if not math.isfinite(number) or below or above:
-        raise ValueError(f"{name} must be a finite number {_interval_text(low, high, low_open, high_open, unit)}, "
-                         f"got {value}")
+        raise ValueError(
+            f"{name} must be a finite number {_interval_text(low, high, low_open, high_open, unit)}, got {value}"
+        )
     return number
 
 

@@ -114,7 +114,9 @@ def _randomized(name, equation, residual, relied_on, points=200, tolerance=1e-9,
     detail = f"worst relative error {worst:.2e} over {points} seeded points (tolerance {tolerance:g})"
     if note:
         detail = f"{note}; {detail}"
-    return Result(name, equation, f"randomized ({points} points)", holds, relied_on, detail, time.perf_counter() - start)
+    return Result(
+        name, equation, f"randomized ({points} points)", holds, relied_on, detail, time.perf_counter() - start
+    )
 
 
 # --- kinematics -----------------------------------------------------------------
@@ -139,7 +141,10 @@ def check_quaternion_rotation():
 
 
 def check_vrp_velocity():
-    """``d/dt (p_b + R E)`` along ``eta_dot = J(eta) nu`` is ``R (T_E nu)[0:3]`` (eqs. 1a, 4): T_E itself, not only its use."""
+    """``d/dt (p_b + R E)`` along ``eta_dot = J(eta) nu`` is ``R (T_E nu)[0:3]`` (eqs. 1a, 4).
+
+    This checks ``T_E`` itself, not only its use in the guidance law.
+    """
     eta, nu, e = ca.SX.sym("eta", 6), ca.SX.sym("nu", 6), ca.SX.sym("E", 3)
     rotation = kinematics.euler_rotation(eta[3], eta[4], eta[5])
     position = kinematics.vrp_position(eta[0:3], rotation, e)
@@ -235,7 +240,9 @@ def check_error_dynamics():
     claimed = s_p @ errors + rotation.T @ (p_dot - pp_dot)
     f = ca.Function("eps_dot", [a, p, p_dot, pp, pp_dot], [rate - claimed])
     names = [_real(f"{n}_1:4") for n in ("p", "pdot", "pp", "ppdot")]
-    return _exact("eps_dot = S_p eps + R_p^T (p_dot - p_p_dot) (eq. 21 corrected)", "21", f, [PATH_ANGLES, *names], True)
+    return _exact(
+        "eps_dot = S_p eps + R_p^T (p_dot - p_p_dot) (eq. 21 corrected)", "21", f, [PATH_ANGLES, *names], True
+    )
 
 
 def check_equation22():
@@ -568,4 +575,3 @@ def format_table(results):
     for r in findings + failed:
         lines.append(f"- [{'FAIL' if r.failed else 'finding'}] eq. {r.equation}: {r.name}: {r.detail}")
     return "\n".join(lines)
-
