@@ -1,6 +1,7 @@
 """The command line: simulate (one run, a batch), bench; files written, JSON keys, exit statuses."""
 
 import json
+import math
 import tomllib
 
 import pytest
@@ -101,6 +102,18 @@ def test_bench_reports_the_figures(capsys):
         assert result[key] > 0
     assert result["floor"]["remus100"]["operation_counts"]["table lookup"] == 5
     assert result["library"]["fused"] is False and "fused_us_per_step" not in result
+    assert result["paper_run_c_loop_s"] > 0 and result["paper_run_over_c_loop"] > 0
+    assert result["batch_single_runs_per_s"] > 0 and result["batch_speedup"] > 0
+    assert math.isfinite(result["batch_serial_share"]) or result["batch_threads"] == 1
+
+
+def test_serial_share_inverts_amdahls_law():
+    from vrpguide import bench
+
+    for share, threads in ((0.0, 2), (0.03, 2), (0.25, 4), (1.0, 8)):
+        speedup = 1.0 / (share + (1.0 - share) / threads)
+        assert bench.serial_share(speedup, threads) == pytest.approx(share, abs=1e-12)
+    assert math.isnan(bench.serial_share(1.0, 1))
 
 
 def test_the_module_runs(capsys):

@@ -13,8 +13,17 @@ Reported (keys of :func:`run`):
   :func:`vrpguide.simulation.simulate.simulate`, logging into numpy, best of
   three (the run's ``wall_s``: its inputs and the time loop; the record's
   assembly after it is not included);
+* ``paper_run_c_loop_s``, ``paper_run_over_c_loop``: the compiled time loop
+  alone over the same 28,000 periods (inputs made beforehand, preallocated
+  record), best of three, measured alternately with the run; and the run's
+  time over it (what the run adds to the C loop: its inputs, the record);
 * ``batch_runs``, ``batch_wall_s``, ``batch_runs_per_s``: ``mss-remus100`` to
   its path's end, ``batch_runs`` times on every core;
+* ``batch_single_runs_per_s``, ``batch_speedup``, ``batch_serial_share``: the
+  same batch on one thread, the all-thread throughput over it, and the share
+  ``s`` of a run that does not run in parallel, from Amdahl's law
+  ``speedup = 1 / (s + (1 - s) / n)`` with ``n`` the threads
+  (``s = (n / speedup - 1) / (n - 1)``; 0 when the batch scales perfectly);
 * ``compiled_cpu_us_per_step``, ``floor_us_per_step``, ``compiled_over_floor``,
   ``critical_path_us``: the period in the thread's CPU time, its arithmetic
   floor (:mod:`vrpguide.floor`: the step's operations times this core's
@@ -190,20 +199,45 @@ def run(batch_runs=1000, progress=False, fused=False):
             raise RuntimeError(f"the benchmark run ended early: {traj.status_detail}")
         return traj.wall_s
 
+    def c_loop():
+        return _driver_us_per_step(library.driver, case, case.steps, repeats=1) * case.steps * 1e-6
+
+    runs, loops = [], []
+    for _ in range(3):
+        runs.append(paper_run())
+        loops.append(c_loop())
     result["paper_run_steps"] = case.steps
-    result["paper_run_wall_s"] = _best(paper_run, 3)
+    result["paper_run_wall_s"] = min(runs)
+    result["paper_run_c_loop_s"] = min(loops)
+    result["paper_run_over_c_loop"] = result["paper_run_wall_s"] / result["paper_run_c_loop_s"]
+    result.update(_batch_section(batch_runs, progress))
+    return result
+
+
+def serial_share(speedup, threads):
+    """The serial share ``s`` of Amdahl's law ``speedup = 1 / (s + (1 - s) / threads)`` (NaN for one thread)."""
+    if threads < 2:
+        return float("nan")
+    return (threads / speedup - 1.0) / (threads - 1.0)
+
+
+def _batch_section(runs, progress):
+    """``mss-remus100`` ``runs`` times on one thread, then on every core: throughputs, speedup, serial share."""
     mss = scenario.builtin("mss-remus100")
-    outcome = batch.simulate_batch(mss, batch_runs, seed=0, progress=progress)
-    summary = outcome.summary()
-    result.update(
+    single = batch.simulate_batch(mss, runs, seed=0, threads=1).summary()
+    summary = batch.simulate_batch(mss, runs, seed=0, progress=progress).summary()
+    speedup = summary["runs_per_s"] / single["runs_per_s"]
+    return dict(
         batch_scenario=mss.name,
         batch_runs=summary["runs"],
         batch_threads=summary["threads"],
         batch_wall_s=summary["wall_s"],
         batch_runs_per_s=summary["runs_per_s"],
         batch_status_counts=summary["status_counts"],
+        batch_single_runs_per_s=single["runs_per_s"],
+        batch_speedup=speedup,
+        batch_serial_share=serial_share(speedup, summary["threads"]),
     )
-    return result
 
 
 def format_report(result):
@@ -232,6 +266,8 @@ def format_report(result):
             f"{PAPER_RUN_SECONDS:.0f} s run, {result.get('paper_run_steps', 0)} steps, with logging",
             "s",
         ),
+        ("paper_run_c_loop_s", "the C time loop alone over the same periods", "s"),
+        ("paper_run_over_c_loop", "run / C loop", "x"),
         (
             "batch_wall_s",
             f"batch of {result.get('batch_runs', 0)} x {result.get('batch_scenario', '')} on "
@@ -239,6 +275,9 @@ def format_report(result):
             "s",
         ),
         ("batch_runs_per_s", "batch throughput", "runs/s"),
+        ("batch_single_runs_per_s", "the same batch on one thread", "runs/s"),
+        ("batch_speedup", "all threads / one thread", "x"),
+        ("batch_serial_share", "serial share of a run (Amdahl, from the speedup)", ""),
     )
     for key, label, unit in rows:
         if key in result:
