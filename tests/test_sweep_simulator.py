@@ -161,3 +161,22 @@ def test_the_sweep_benchmark_reports_both_backends_and_their_ratio():
     assert result["local_runs_per_s"] > 0 and result["cluster_runs_per_s"] > 0
     assert result["cluster_over_local"] == result["cluster_runs_per_s"] / result["local_runs_per_s"]
     assert "cluster / local" in sweep_bench.format_report(result)
+
+
+def test_binned_max_is_the_maximum_of_each_bin_by_brute_force():
+    from vrpguide.simulation import sweep_run
+
+    rng = np.random.default_rng(3)
+    time = np.sort(rng.uniform(-5.0, 105.0, 400))
+    values = rng.normal(0.0, 1.0, time.size)
+    values[[5, 150, 390]] = np.nan
+    time[200:260] = 55.0  # a run of equal times
+    time = np.sort(time)
+    edges = np.array([0.0, 10.0, 20.0, 30.0, 30.5, 40.0, 50.0, 60.0, 100.0, 100.001])  # 30-30.5 and the last empty
+    expected = []
+    for low, high in zip(edges[:-1], edges[1:]):
+        inside = np.abs(values[(time >= low) & (time < high)])
+        expected.append(np.max(inside) if inside.size else np.nan)
+    got = sweep_run._binned_max(time, values, edges)
+    np.testing.assert_array_equal(got, np.array(expected))
+    assert np.isnan(got).any() and np.isfinite(got).sum() >= 3

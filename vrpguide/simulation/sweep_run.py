@@ -104,11 +104,15 @@ def _scenario(reference, is_text, source):
 
 
 def _binned_max(time, values, edges):
+    """Max of ``|values|`` in each bin ``[edges[k], edges[k + 1])`` of ``time`` (ascending); NaN for an empty bin,
+    and for a bin holding a NaN value (as ``np.max``)."""
     out = np.full(len(edges) - 1, np.nan)
     index = np.searchsorted(edges, time, side="right") - 1
-    for k in np.unique(index):
-        if 0 <= k < out.size:
-            out[k] = float(np.max(np.abs(values[index == k])))
+    inside = (index >= 0) & (index < out.size)
+    index, magnitudes = index[inside], np.abs(values[inside])
+    if index.size:
+        starts = np.flatnonzero(np.concatenate([[True], index[1:] != index[:-1]]))  # each bin's first sample
+        out[index[starts]] = np.maximum.reduceat(magnitudes, starts)
     return out
 
 
