@@ -49,8 +49,11 @@ Path kinds (every field SI and radians, NED):
 A vertical tangent (a vertical loop or dive) has no azimuth ``chi_p``
 (eq. 8a): there ``atan2(0, 0) = 0`` gives a frame whose x axis is still the
 tangent; the cross- and vertical-track axes turn about the tangent as the
-path passes the vertical, harmless for equal ``K_p`` gains across and below
-the path (then ``R_p K_p R_p^T`` depends on the tangent only).
+path passes the vertical (``y_e`` and ``z_e`` change sign, ``|[y_e, z_e]|`` does
+not), harmless for equal ``K_p`` gains across and below the path and no
+integral action there (then ``lambda_1`` depends on the tangent only:
+``R_p K_p R_p^T = k I + (k_x - k) T T^T``); the integral's cross- and
+vertical-track axes would turn with the frame.
 """
 
 import dataclasses
