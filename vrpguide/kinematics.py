@@ -186,6 +186,33 @@ def quaternion_yaw(quaternion) -> ca.SX:
     return ca.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
 
 
+GIMBAL_LOCK = 1e-8  # cos(theta) below which roll is set to 0 and yaw carries psi -+ phi (quaternion_to_euler)
+
+
+def quaternion_to_euler(quaternion) -> ca.SX:
+    """ZYX Euler angles ``[phi, theta, psi]`` (rad) of a unit quaternion, ``|theta| <= pi/2`` (the canonical branch).
+
+    From ``R(q)`` (:func:`quaternion_rotation`): ``theta = atan2(-R_31, sqrt(R_11^2
+    + R_21^2))`` (accurate up to +-pi/2, where ``asin`` is not), ``phi =
+    atan2(R_32, R_33)``, ``psi = atan2(R_21, R_11)``.  Within :data:`GIMBAL_LOCK`
+    of +-pi/2 only ``psi -+ phi`` is determined: there ``phi = 0`` and ``psi =
+    atan2(-R_12, R_22)``, so that the angles always give ``R(q)`` (to about
+    1e-8 next to the lock).
+    """
+    q = _as_sx(quaternion)
+    eta, e1, e2, e3 = q[0], q[1], q[2], q[3]
+    r11, r21 = 1 - 2 * (e2**2 + e3**2), 2 * (e1 * e2 + eta * e3)
+    r12, r22 = 2 * (e1 * e2 - eta * e3), 1 - 2 * (e1**2 + e3**2)
+    r31, r32, r33 = 2 * (e1 * e3 - eta * e2), 2 * (e2 * e3 + eta * e1), 1 - 2 * (e1**2 + e2**2)
+    cosine = ca.sqrt(r11**2 + r21**2)
+    locked = cosine < GIMBAL_LOCK
+    return ca.vertcat(
+        ca.if_else(locked, 0.0, ca.atan2(r32, r33)),
+        ca.atan2(-r31, cosine),
+        ca.if_else(locked, ca.atan2(-r12, r22), ca.atan2(r21, r11)),
+    )
+
+
 def euler_to_quaternion(phi, theta, psi) -> ca.SX:
     """Unit quaternion ``[eta_q, eps1, eps2, eps3]`` of the ZYX Euler angles (rad).
 
