@@ -174,8 +174,9 @@ def test_eq_13_with_compensation_when_the_inner_loop_holds_the_unactuated_veloci
     the model's nu_dot_A misses the logged nu_c_dot_A by D nu_dot_U."""
     product = inner_loop.compensated_force
 
-    def holding(vehicle, measurement, velocity, velocity_rate, inner_gains, sensitivity):
-        return product(vehicle, measurement, velocity, velocity_rate, inner_gains, ca.SX.zeros(sensitivity.shape))
+    def holding(vehicle, measurement, velocity, velocity_rate, inner_gains, sensitivity, attitude=kinematics.EULER):
+        zero = ca.SX.zeros(sensitivity.shape)
+        return product(vehicle, measurement, velocity, velocity_rate, inner_gains, zero, attitude)
 
     broken = _autopilot_built_with(monkeypatch, inner_loop, "compensated_force", holding, vehicle, COMPENSATED)
     sampling = verification.Sampling(60, 10)
