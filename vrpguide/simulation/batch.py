@@ -143,7 +143,9 @@ def simulate_batch(
         raise ValueError(f"keep_every must be an integer >= 1, got {keep_every!r}")
     threads = int(threads or os.cpu_count() or 1)
     stop = threading.Event() if stop is None else stop
-    runner = _StoppableRunner(simulate.engine(scenario.vehicle, backend, scenario.law, fused), stop)
+    runner = _StoppableRunner(
+        simulate.engine(scenario.vehicle, backend, scenario.law, fused, **scenario.engine_options), stop
+    )
     seeds = tuple(int(seed) + k for k in range(int(runs)))
     local = threading.local()
     p = scenario.parameter_vector()

@@ -35,7 +35,7 @@ import casadi as ca
 import numpy as np
 
 from vrpguide import status as statuses
-from vrpguide.guidance import mission, path
+from vrpguide.guidance import curves, mission, path
 from vrpguide.loop import closed_loop
 from vrpguide.native import compiled, registry
 from vrpguide.simulation import inputs as inputs_module
@@ -137,7 +137,7 @@ class VirtualMachineEngine:
 
 
 @functools.cache
-def engine(vehicle, backend="auto", law="vrp", fused=False):
+def engine(vehicle, backend="auto", law="vrp", fused=False, attitude="euler", structure="legs"):
     """The engine of ``vehicle`` and ``law`` for ``backend``: ``"compiled"``, ``"vm"``, or ``"auto"`` (compiled
     where possible).
 
@@ -145,8 +145,15 @@ def engine(vehicle, backend="auto", law="vrp", fused=False):
     (:data:`vrpguide.native.compiled.FUSED_FLAGS`: faster, its results differ
     in the last bits from the default build and between machines); the virtual
     machine has no such build.  Every engine names what computes with it in
-    ``provenance``: ``{"backend", "library", "fused", "flags"}``.
+    ``provenance``: ``{"backend", "library", "fused", "flags"}``.  Another
+    ``attitude`` or path ``structure`` than Euler angles on straight legs is a
+    variant built on demand (:mod:`vrpguide.native.variants`; the keywords of
+    :attr:`vrpguide.simulation.scenario.Scenario.engine_options`).
     """
+    if (attitude, structure) != ("euler", "legs"):
+        from vrpguide.native import variants
+
+        return variants.engine(vehicle, backend, law, attitude, structure, fused)
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     closed_loop.check_law(law)
@@ -200,6 +207,16 @@ def check_inputs(inputs, steps, first_step=0):
         raise ValueError(f"per-step input {label} is not finite at step {first_step + step}: {inputs[step, column]}")
 
 
+def mission_rows(scenario):
+    """What the time loop is fed as the mission (float64, C order): the waypoints ``(count, 3)`` (NED, m) of a
+    waypoint path, or the table of pieces of a curved path (:meth:`vrpguide.guidance.curves.CurvedPath.pieces`,
+    one row of :data:`vrpguide.guidance.curves.PIECE_LAYOUT` per piece)."""
+    route = scenario.path
+    if scenario.structure == curves.CURVES:
+        return np.ascontiguousarray(route.pieces(), dtype=float)
+    return np.ascontiguousarray(route.waypoints, dtype=float)
+
+
 def run_periods(scenario, seed, workspace, progress=None, inputs=None, p=None):
     """Run ``scenario`` into ``workspace``; returns ``(steps, status, bad_index, final state, inputs, final leg)``."""
     inputs = exogenous_inputs(scenario, seed) if inputs is None else np.ascontiguousarray(inputs, dtype=float)
@@ -207,7 +224,7 @@ def run_periods(scenario, seed, workspace, progress=None, inputs=None, p=None):
     p = scenario.parameter_vector() if p is None else p
     plant = scenario.plant_vector()
     route = scenario.path
-    waypoints = np.ascontiguousarray(route.waypoints, dtype=float)
+    waypoints = mission_rows(scenario)
     keep_going = route.finish == "continue"
     x, leg = scenario.initial_state(), 0
     total, status, bad = 0, statuses.RUNNING, -1
@@ -311,7 +328,7 @@ def run_record(scenario, seed, recording, progress=None, p=None, on_chunk=None):
     p = scenario.parameter_vector() if p is None else p
     plant = scenario.plant_vector()
     route = scenario.path
-    waypoints = np.ascontiguousarray(route.waypoints, dtype=float)
+    waypoints = mission_rows(scenario)
     keep_going = route.finish == "continue"
     every = recording.keep_every
     x, leg = scenario.initial_state(), 0
@@ -386,7 +403,7 @@ def simulate(scenario, seed=0, backend="auto", progress=False, keep_every=1, fus
     (see :func:`engine`; not bit-identical with the default build).
     """
     keep_every = _keep_every(keep_every)
-    runner = engine(scenario.vehicle, backend, scenario.law, fused)
+    runner = engine(scenario.vehicle, backend, scenario.law, fused, **scenario.engine_options)
     return simulate_with(runner, scenario, seed, progress, keep_every)
 
 
@@ -487,6 +504,15 @@ def _trajectory(scenario, seed, *, states, log, legs, current, time_values, step
     and ``saturated`` the loop's flags of the kept rows (computed from ``log``
     when None).  ``copy`` copies the rows' columns, else the record views them.
     """
+    if not scenario.is_committed_structure:  # curved paths, quaternion attitude: the variant's record
+        from vrpguide.simulation import variant_run
+
+        return variant_run.trajectory(
+            scenario, seed, states=states, log=log, legs=legs, current=current, time_values=time_values,
+            steps=steps, status=status, bad=bad, final=final, final_leg=final_leg, wall=wall, last_log=last_log,
+            missed=missed, copy=copy, provenance=provenance, reached=reached, saturated=saturated,
+            keep_every=keep_every, every_period_metrics=every_period_metrics,
+        )  # fmt: skip
     own = np.array if copy else np.asarray
     vehicle = scenario.vehicle
     law = scenario.law
