@@ -29,6 +29,8 @@ def _wait_for_line(stream, start):
 def test_a_signal_stops_a_cli_batch_writes_the_finished_runs_and_exits_130(tmp_path, number):
     """The reproducer: `timeout -s INT 5 vrpguide simulate mss-remus100 --runs 1000 --out b` ran every run first."""
     out = tmp_path / "b"
+    case = scenario.builtin("mss-remus100")
+    simulate.engine(case.vehicle, "auto", case.law)  # the library built (and cached) before: the test is of the batch
     command = [sys.executable, "-m", "vrpguide", "simulate", "mss-remus100", "--runs", str(RUNS), "--out", str(out)]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     child = subprocess.Popen(
@@ -56,10 +58,12 @@ def test_a_signal_stops_a_cli_batch_writes_the_finished_runs_and_exits_130(tmp_p
 
 SCRIPT = """
 import sys
-from vrpguide.simulation import batch, scenario
+from vrpguide.simulation import batch, scenario, simulate
+case = scenario.builtin("mss-remus100")
+simulate.engine(case.vehicle, "auto", case.law)  # built (or loaded) before the signal: the test is of the batch
 print("started", file=sys.stderr, flush=True)
 try:
-    batch.simulate_batch(scenario.builtin("mss-remus100"), {runs})
+    batch.simulate_batch(case, {runs})
     print("finished")
 except batch.BatchInterrupted as stopped:
     result = stopped.result
