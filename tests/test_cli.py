@@ -105,6 +105,7 @@ def test_bench_reports_the_figures(capsys):
     assert result["paper_run_c_loop_s"] > 0 and result["paper_run_over_c_loop"] > 0
     assert result["batch_single_runs_per_s"] > 0 and result["batch_speedup"] > 0
     assert math.isfinite(result["batch_serial_share"]) or result["batch_threads"] == 1
+    assert result["c_loop_thread_speedup"] > 0
 
 
 def test_serial_share_inverts_amdahls_law():

@@ -24,6 +24,10 @@ Reported (keys of :func:`run`):
   ``s`` of a run that does not run in parallel, from Amdahl's law
   ``speedup = 1 / (s + (1 - s) / n)`` with ``n`` the threads
   (``s = (n / speedup - 1) / (n - 1)``; 0 when the batch scales perfectly);
+* ``c_loop_thread_speedup``: the compiled time loop alone (no Python, no
+  interpreter lock: 20,000 periods, 10 times per thread) on every core over
+  one, measured alternately, best of three: what this machine's cores give
+  work that shares nothing, the ceiling of ``batch_speedup`` here;
 * ``compiled_cpu_us_per_step``, ``floor_us_per_step``, ``compiled_over_floor``,
   ``critical_path_us``: the period in the thread's CPU time, its arithmetic
   floor (:mod:`vrpguide.floor`: the step's operations times this core's
@@ -43,6 +47,7 @@ Reported (keys of :func:`run`):
 import os
 import platform
 import statistics
+import threading
 import time
 
 import numpy as np
@@ -210,8 +215,37 @@ def run(batch_runs=1000, progress=False, fused=False):
     result["paper_run_wall_s"] = min(runs)
     result["paper_run_c_loop_s"] = min(loops)
     result["paper_run_over_c_loop"] = result["paper_run_wall_s"] / result["paper_run_c_loop_s"]
+    result["c_loop_thread_speedup"] = _thread_speedup(library.driver, case)
     result.update(_batch_section(batch_runs, progress))
     return result
+
+
+def _thread_speedup(runner, case, steps=20_000, loops=10, rounds=3):
+    """The time loop alone on every core (``loops`` runs of ``steps`` periods per thread) over one thread."""
+    threads = os.cpu_count() or 1
+    inputs = simulate.exogenous_inputs(case, 0, steps)
+    arguments = (case.parameter_vector(), case.plant_vector(), np.ascontiguousarray(case.path.waypoints), True, 0)
+
+    def work():
+        workspace = simulate.Workspace(runner, steps)
+        for _ in range(loops):
+            runner.run(case.initial_state(), inputs, *arguments, workspace.states, workspace.log, workspace.legs,
+                       workspace.buffers)  # fmt: skip
+
+    def wall(count):
+        pool = [threading.Thread(target=work) for _ in range(count)]
+        start = time.perf_counter()
+        for thread in pool:
+            thread.start()
+        for thread in pool:
+            thread.join()
+        return time.perf_counter() - start
+
+    single, every = [], []
+    for _ in range(rounds):
+        single.append(wall(1))
+        every.append(wall(threads))
+    return threads * min(single) / min(every)
 
 
 def serial_share(speedup, threads):
@@ -278,6 +312,7 @@ def format_report(result):
         ("batch_single_runs_per_s", "the same batch on one thread", "runs/s"),
         ("batch_speedup", "all threads / one thread", "x"),
         ("batch_serial_share", "serial share of a run (Amdahl, from the speedup)", ""),
+        ("c_loop_thread_speedup", "the C loop alone, all threads / one (this machine's ceiling)", "x"),
     )
     for key, label, unit in rows:
         if key in result:
