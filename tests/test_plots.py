@@ -215,3 +215,14 @@ def test_rate_limits_are_drawn_in_degrees_per_second(runs):
     dotted = [sorted(line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == ":") for ax in axes]
     assert dotted[0] == pytest.approx([-math.degrees(0.2), math.degrees(0.2)]) and dotted[1] == []
     assert dotted[2] == [-300.0, 300.0] and axes[2].get_ylabel() == "d$n$/dt (rpm/s)"
+
+
+def test_a_course_is_drawn_on_the_branch_of_the_yaw():
+    from vrpguide.analysis import plots
+
+    yaw = np.array([0.0, 10.0, 180.0, 181.0, 0.0, -720.0])
+    course = np.array([350.0, 12.0, -170.0, 541.0, 360.0, 5.0])
+    drawn = plots._on_branch_of(yaw, course)
+    np.testing.assert_allclose(drawn, [-10.0, 12.0, 190.0, 181.0, 0.0, -715.0])
+    assert np.all(np.abs(drawn - yaw) <= 180.0)
+    np.testing.assert_allclose((drawn - course) % 360.0, 0.0, atol=1e-12)

@@ -189,6 +189,12 @@ def _unwrapped_degrees(angles):
     return np.degrees(np.unwrap(angles)) if len(angles) else np.zeros(0)
 
 
+def _on_branch_of(reference, angles):
+    """``angles`` (deg) moved by whole turns, sample by sample, to within 180 deg of ``reference`` (deg): a course
+    drawn beside the yaw shows their difference (the crab angle), whichever way each was unwrapped."""
+    return reference + (angles - reference + 180.0) % 360.0 - 180.0
+
+
 def _moving_mean(values, samples):
     """Centred moving mean over ``samples`` samples (shorter windows at the ends)."""
     samples = min(samples, values.size)
@@ -469,7 +475,7 @@ def track_errors(traj, curved=False):
             ax.axhline(0.0, color="0.3", linewidth=0.5)
     _mark_switches(axes.ravel(), traj)
     axes[0, 0].set_title(f"whole run (grey lines: {'piece' if curved else 'waypoint'} switches)", fontsize=9)
-    axes[0, 1].set_title(f"settled samples (shaded: first {metrics.SETTLE_TIME:.0f} s of a segment)", fontsize=9)
+    axes[0, 1].set_title(f"settled (shaded: the first {metrics.SETTLE_TIME:.0f} s of a segment)", fontsize=9)
     for ax in axes[-1]:
         _time_axis(ax, traj)
     figure.suptitle(f"{traj.scenario}: true track errors (path frame)", fontsize=11)
@@ -500,9 +506,7 @@ def pitch_yaw(traj):
     psi = _unwrapped_degrees(traj.column("psi"))
     reference = _unwrapped_degrees(traj.path_angles[:, 0])
     course = _unwrapped_degrees(chi)
-    if psi.size:  # the same branch of the angle for all three
-        course += 360.0 * np.round((psi[0] - course[0]) / 360.0)
-        reference += 360.0 * np.round((psi[0] - reference[0]) / 360.0)
+    course, reference = _on_branch_of(psi, course), _on_branch_of(psi, reference)  # the same branch for all three
     _series(bottom, traj.time, psi, color=BLUE, linewidth=0.9, label=r"yaw $\psi$")
     _series(bottom, traj.time, course, color=GREEN, linewidth=0.9, label=r"course $\chi$ (over ground)")
     _series(bottom, traj.time, reference, "--", color=RED, linewidth=1.0, label=r"path azimuth $\chi_p$")
@@ -600,9 +604,7 @@ def vehicle_state(traj):
     ax.set_ylabel(r"$\theta$, $\gamma$ (deg)")
     ax = axes[2, 1]
     psi = _unwrapped_degrees(traj.column("psi"))
-    course = _unwrapped_degrees(chi)
-    if psi.size:
-        course += 360.0 * np.round((psi[0] - course[0]) / 360.0)
+    course = _on_branch_of(psi, _unwrapped_degrees(chi))
     _series(ax, traj.time, psi, color=BLUE, linewidth=0.9, label=r"yaw $\psi$")
     _series(ax, traj.time, course, color=GREEN, linewidth=0.9, label=r"course $\chi$")
     ax.set_ylabel(r"$\psi$, $\chi$ (deg)")
