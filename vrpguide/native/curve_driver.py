@@ -15,11 +15,9 @@ chunked loop runs them unchanged.
 
 import ctypes
 
-import casadi as ca
 import numpy as np
 
-from vrpguide import status as statuses
-from vrpguide.native import compiled
+from vrpguide.native import compiled, virtual_machine
 
 REAL_POINTER, INT_POINTER, CASADI_INT = compiled.REAL_POINTER, compiled.INT_POINTER, compiled.CASADI_INT
 
@@ -161,90 +159,20 @@ class CurveDriver:
         return compiled.Chunk(int(result[0]), int(result[1]), int(result[2]), int(result[3]), final)
 
 
-class VirtualMachineEngine:
-    """The closed-loop step on curved pieces in the CasADi virtual machine, run exactly like :class:`CurveDriver`."""
+class VirtualMachineEngine(virtual_machine.VirtualMachineEngine):
+    """The closed-loop step on curved pieces in the CasADi virtual machine, run exactly like :class:`CurveDriver`:
+    the loop of :class:`vrpguide.native.virtual_machine.VirtualMachineEngine` with the table's rows as legs."""
 
-    def __init__(self, function, log_layout):
-        self.function = function
-        self.provenance = {"backend": "vm", "library": f"CasADi {ca.__version__} virtual machine", "fused": False,
-                           "flags": ""}  # fmt: skip
-        self.status_index = log_layout.offset("status")
-        self.reached_index = log_layout.offset("reached")
-        self.state_size = function.nnz_in(0)
-        self.input_size = function.nnz_in(1)
-        self.log_size = function.nnz_out(1)
-        self.leg_size = function.nnz_in(3)
+    def legs_total(self, route, continue_after_last):
+        """The table's rows (the extension, when the run goes on, is one of them)."""
+        return route.shape[0]
 
-    def workspace(self):
-        buffer, evaluate = self.function.buffer()
-        arrays = [np.zeros(self.function.nnz_in(k)) for k in range(self.function.n_in())]
-        outputs = [np.zeros(self.state_size), np.zeros(self.log_size)]
-        for k, array in enumerate(arrays):
-            buffer.set_arg(k, memoryview(array))
-        for k, array in enumerate(outputs):
-            buffer.set_res(k, memoryview(array))
-        return buffer, evaluate, arrays, outputs
+    def leg(self, route, continue_after_last, index):
+        """Row ``index`` of the table, None outside it."""
+        return route[index] if 0 <= index < route.shape[0] else None
 
-    def run(
-        self,
-        x0,
-        inputs,
-        p,
-        plant,
-        pieces,
-        continue_after_last,
-        first_leg,
-        states,
-        log,
-        legs,
-        workspace,
-        reached=None,
-        saturated=None,
-        saturated_offset=0,
-    ):
+    def run(self, x0, inputs, p, plant, pieces, *arguments, **options):
         """The compiled loop of :class:`CurveDriver`, in Python; returns a ``compiled.Chunk``."""
-        _check_table(np.ascontiguousarray(pieces, dtype=float), self.leg_size)
-        _, evaluate, (x_in, u_in, p_in, leg_in, plant_in), (x_out, row) = workspace
-        p_in[:] = p
-        plant_in[:] = plant
-        x = np.array(x0, dtype=float)
-        index, count = int(first_leg), pieces.shape[0]
-        done, code, bad = 0, statuses.RUNNING, -1
-        for k in range(inputs.shape[0]):
-            if states is not None:
-                states[k] = x
-            if legs is not None:
-                legs[k] = index
-            if not 0 <= index < count:
-                code = statuses.INVALID_INPUT
-                break
-            leg_in[:] = pieces[index]
-            x_in[:] = x
-            u_in[:] = inputs[k]
-            evaluate()
-            log[k] = row
-            done = k + 1
-            if reached is not None:
-                flag = row[self.reached_index]
-                reached[k] = int(flag) if -128.0 <= flag <= 127.0 else 0
-            if saturated is not None:
-                saturated[k] = row[saturated_offset : saturated_offset + saturated.shape[1]] > 0.5
-            step_status = row[self.status_index]
-            if step_status in (statuses.INVALID_INPUT, statuses.MODEL_DOMAIN):
-                code = int(step_status)
-                break
-            nonfinite = np.flatnonzero(~np.isfinite(row))
-            if nonfinite.size:
-                code, bad = statuses.NON_FINITE, self.state_size + int(nonfinite[0])
-                break
-            nonfinite = np.flatnonzero(~np.isfinite(x_out))
-            if nonfinite.size:
-                code, bad = statuses.NON_FINITE, int(nonfinite[0])
-                break
-            x[:] = x_out
-            if step_status != statuses.RUNNING:
-                code = int(step_status)
-                break
-            if row[self.reached_index] != 0 and index + 1 < count:
-                index += 1
-        return compiled.Chunk(done, code, bad, index, x)
+        pieces = np.ascontiguousarray(pieces, dtype=float)
+        _check_table(pieces, self.leg_size)
+        return super().run(x0, inputs, p, plant, pieces, *arguments, **options)

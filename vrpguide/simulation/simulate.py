@@ -38,6 +38,7 @@ from vrpguide import status as statuses
 from vrpguide.guidance import curves, mission, path
 from vrpguide.loop import closed_loop
 from vrpguide.native import compiled, registry
+from vrpguide.native.virtual_machine import VirtualMachineEngine
 from vrpguide.simulation import inputs as inputs_module
 from vrpguide.simulation import record, trajectory
 from vrpguide.simulation.inputs import exogenous_inputs  # noqa: F401 (part of this module's interface)
@@ -45,95 +46,6 @@ from vrpguide.simulation.inputs import exogenous_inputs  # noqa: F401 (part of t
 BACKENDS = ("auto", "compiled", "vm")
 CHUNK = 16384  # periods per call of the compiled loop (the record's growth, progress and a stop's granularity)
 FAULTS = (statuses.INVALID_INPUT, statuses.MODEL_DOMAIN, statuses.NON_FINITE)  # their period's row is not kept
-
-
-class VirtualMachineEngine:
-    """The closed-loop step in the CasADi virtual machine, run exactly like the compiled driver."""
-
-    def __init__(self, function, log_layout):
-        self.function = function
-        self.provenance = {"backend": "vm", "library": f"CasADi {ca.__version__} virtual machine", "fused": False,
-                           "flags": ""}  # fmt: skip
-        self.status_index = log_layout.offset("status")
-        self.reached_index = log_layout.offset("reached")
-        self.state_size = function.nnz_in(0)
-        self.input_size = function.nnz_in(1)
-        self.log_size = function.nnz_out(1)
-
-    def workspace(self):
-        buffer, evaluate = self.function.buffer()
-        arrays = [np.zeros(self.function.nnz_in(k)) for k in range(self.function.n_in())]
-        outputs = [np.zeros(self.state_size), np.zeros(self.log_size)]
-        for k, array in enumerate(arrays):
-            buffer.set_arg(k, memoryview(array))
-        for k, array in enumerate(outputs):
-            buffer.set_res(k, memoryview(array))
-        return buffer, evaluate, arrays, outputs
-
-    def run(
-        self,
-        x0,
-        inputs,
-        p,
-        plant,
-        waypoints,
-        continue_after_last,
-        first_leg,
-        states,
-        log,
-        legs,
-        workspace,
-        reached=None,
-        saturated=None,
-        saturated_offset=0,
-    ):
-        """The compiled driver's loop (see its header and ``compiled.Driver.run``), in Python; returns a
-        ``compiled.Chunk``."""
-        _, evaluate, (x_in, u_in, p_in, leg_in, plant_in), (x_out, row) = workspace
-        p_in[:] = p
-        plant_in[:] = plant
-        x = np.array(x0, dtype=float)
-        index, legs_total = int(first_leg), len(waypoints) - 1 + (1 if continue_after_last else 0)
-        done, code, bad = 0, statuses.RUNNING, -1
-        for k in range(inputs.shape[0]):
-            if states is not None:
-                states[k] = x
-            if legs is not None:
-                legs[k] = index
-            try:
-                leg_in[:] = mission.mission_leg(waypoints, continue_after_last, index)
-            except ValueError:
-                code = statuses.INVALID_INPUT
-                break
-            x_in[:] = x
-            u_in[:] = inputs[k]
-            evaluate()
-            log[k] = row
-            done = k + 1
-            if reached is not None:
-                flag = row[self.reached_index]
-                reached[k] = int(flag) if -128.0 <= flag <= 127.0 else 0
-            if saturated is not None:
-                saturated[k] = row[saturated_offset : saturated_offset + saturated.shape[1]] > 0.5
-            step_status = row[self.status_index]
-            if step_status in (statuses.INVALID_INPUT, statuses.MODEL_DOMAIN):
-                code = int(step_status)
-                break
-            nonfinite = np.flatnonzero(~np.isfinite(row))
-            if nonfinite.size:
-                code, bad = statuses.NON_FINITE, self.state_size + int(nonfinite[0])
-                break
-            nonfinite = np.flatnonzero(~np.isfinite(x_out))
-            if nonfinite.size:
-                code, bad = statuses.NON_FINITE, int(nonfinite[0])
-                break
-            x[:] = x_out
-            if step_status != statuses.RUNNING:
-                code = int(step_status)
-                break
-            if row[self.reached_index] != 0 and index + 1 < legs_total:
-                index += 1
-        return compiled.Chunk(done, code, bad, index, x)
 
 
 @functools.cache
