@@ -736,13 +736,19 @@ class Driver:
     """The compiled time loop ``<prefix>_simulate`` (see ``generated/<vehicle>/<prefix>_driver.h``).
 
     ``provenance``: which build runs it, ``{"backend": "compiled", "library", "fused", "flags"}``
-    (:meth:`Library.provenance`).
+    (:meth:`Library.provenance`).  A subclass runs another mission table by overriding ``symbol``,
+    ``mission_name``, ``mission_argtypes``, :meth:`mission_width` and :meth:`mission_arguments`
+    (:class:`vrpguide.native.curve_driver.CurveDriver`).
     """
+
+    symbol = "simulate"  # the loop's C name after the prefix
+    mission_name = "waypoints"
+    mission_argtypes = (REAL_POINTER, CASADI_INT, CASADI_INT)  # the waypoints, their count, continue_after_last
 
     def __init__(self, library, prefix, provenance=None):
         self.prefix = prefix
         self.provenance = {"backend": "compiled", **(provenance or {})}
-        self._run = getattr(library, f"{prefix}_simulate")
+        self._run = getattr(library, f"{prefix}_{self.symbol}")
         self._run.restype = ctypes.c_int
         self._run.argtypes = [
             REAL_POINTER,  # x0
@@ -750,9 +756,7 @@ class Driver:
             REAL_POINTER,  # u
             REAL_POINTER,  # p
             REAL_POINTER,  # plant
-            REAL_POINTER,  # waypoints
-            CASADI_INT,  # count
-            CASADI_INT,  # continue_after_last
+            *self.mission_argtypes,
             CASADI_INT,  # first_leg
             CASADI_INT,  # n
             REAL_POINTER,  # states
@@ -767,18 +771,26 @@ class Driver:
             INT_POINTER,  # result
         ]
         sizes = [CASADI_INT() for _ in range(6)]
-        getattr(library, f"{prefix}_simulate_sizes")(*[ctypes.byref(s) for s in sizes])
+        getattr(library, f"{prefix}_{self.symbol}_sizes")(*[ctypes.byref(s) for s in sizes])
         self.state_size, self.input_size, self.log_size, self.parameter_size, self.leg_size, self.plant_size = (
             int(s.value) for s in sizes
         )
         work = [CASADI_INT(), CASADI_INT()]
-        if getattr(library, f"{prefix}_simulate_work")(*[ctypes.byref(s) for s in work]):
-            raise RuntimeError(f"{prefix}_simulate_work: the argument arrays are larger than compiled for")
+        if getattr(library, f"{prefix}_{self.symbol}_work")(*[ctypes.byref(s) for s in work]):
+            raise RuntimeError(f"{prefix}_{self.symbol}_work: the argument arrays are larger than compiled for")
         self.sz_iw, self.sz_w = (int(s.value) for s in work)
 
     def workspace(self):
         """Fresh work buffers ``(iw, w)`` for one thread."""
         return np.zeros(max(self.sz_iw, 1), dtype=np.int64), np.zeros(self.sz_w)
+
+    def mission_width(self):
+        """Entries of a row of the mission table: a waypoint's ``[x, y, z]``."""
+        return 3
+
+    def mission_arguments(self, mission, continue_after_last):
+        """The C arguments of the mission table (``mission_argtypes``)."""
+        return mission.ctypes.data_as(REAL_POINTER), mission.shape[0], 1 if continue_after_last else 0
 
     def run(
         self,
@@ -820,10 +832,12 @@ class Driver:
         _checked(x0, "x", self.state_size)
         _checked(p, "p", self.parameter_size)
         _checked(plant, "plant", self.plant_size)
-        if not isinstance(waypoints, np.ndarray) or waypoints.ndim != 2 or waypoints.shape[1] != 3:
-            raise ValueError("waypoints must be a C-contiguous numpy array of float64, shape (count, 3)")
-        count = waypoints.shape[0]
-        _checked(waypoints, "waypoints", count * 3)
+        width = self.mission_width()
+        if not isinstance(waypoints, np.ndarray) or waypoints.ndim != 2 or waypoints.shape[1] != width:
+            raise ValueError(
+                f"{self.mission_name} must be a C-contiguous numpy array of float64, shape (count, {width})"
+            )
+        _checked(waypoints, self.mission_name, waypoints.shape[0] * width)
         _checked(log, "log", n * self.log_size, writeable=True)
         if states is not None:
             _checked(states, "states", n * self.state_size, writeable=True)
@@ -846,7 +860,7 @@ class Driver:
         _checked(w, "w", self.sz_w, writeable=True)
         _separate(
             {"log": log, "states": states, "legs": legs, "reached": reached, "saturated": saturated, "iw": iw, "w": w},
-            {"x": x0, "inputs": inputs, "p": p, "plant": plant, "waypoints": waypoints},
+            {"x": x0, "inputs": inputs, "p": p, "plant": plant, self.mission_name: waypoints},
         )
         result = np.zeros(4, dtype=np.int64)
         final = np.empty(self.state_size)
@@ -856,9 +870,7 @@ class Driver:
             inputs.ctypes.data_as(REAL_POINTER),
             p.ctypes.data_as(REAL_POINTER),
             plant.ctypes.data_as(REAL_POINTER),
-            waypoints.ctypes.data_as(REAL_POINTER),
-            count,
-            1 if continue_after_last else 0,
+            *self.mission_arguments(waypoints, continue_after_last),
             int(first_leg),
             n,
             states.ctypes.data_as(REAL_POINTER) if states is not None else None,
