@@ -147,7 +147,7 @@ def test_keep_every_is_checked():
 
 
 def _identical(a, b, where="metrics"):
-    """Equal as JSON values, every float bit for bit."""
+    """Equal as JSON values of the same types (a numpy scalar is not a float), every float bit for bit."""
     if isinstance(b, dict):
         assert a.keys() == b.keys(), where
         for key in b:
@@ -157,7 +157,7 @@ def _identical(a, b, where="metrics"):
         for k, (x, y) in enumerate(zip(a, b)):
             _identical(x, y, f"{where}[{k}]")
     elif isinstance(b, float):
-        assert isinstance(a, float) and (np.float64(a).tobytes() == np.float64(b).tobytes() or (a != a and b != b)), (
+        assert type(a) is type(b) and (np.float64(a).tobytes() == np.float64(b).tobytes() or (a != a and b != b)), (
             where, a, b,
         )  # fmt: skip
     else:
@@ -281,3 +281,75 @@ def test_the_command_line_keeps_every_kth_row_and_names_the_fused_build(tmp_path
     assert "--keep-every must be > 0" in capsys.readouterr().err
     assert cli.main(["simulate", "paper-current", "--backend", "vm", "--fused"]) == 2
     assert "--fused needs the compiled backend" in capsys.readouterr().err
+
+
+def _short(name="paper-current", duration=120.0):
+    return scenario.builtin(name).replace(duration=duration)
+
+
+@requires_compiler
+def test_keep_every_without_the_metrics_kernel_records_every_period_and_keeps_the_same_rows(monkeypatch):
+    case = _short()
+    full = simulate.simulate(case, seed=3)
+    monkeypatch.setattr(metrics_kernel, "kernel", lambda: None)
+    kept = simulate.simulate(case, seed=3, keep_every=7)
+    for name, array in full.arrays().items():
+        expected = array if name == "final_state" else array[::7]
+        np.testing.assert_array_equal(kept.arrays()[name], expected, err_msg=name)
+    _identical(_without_wall(metrics.metrics(kept)), _without_wall(metrics.reference_metrics(full)))
+
+
+@requires_compiler
+def test_a_batch_keeping_every_kth_row_accumulates_like_simulate_and_keeps_the_full_runs_rows():
+    from vrpguide.simulation import batch
+
+    case = _short(duration=150.0)  # past the 90 s of settling: the settled statistics are numbers
+    outcome = batch.simulate_batch(case, 3, seed=5, threads=2, keep_every=4)
+    for k, traj in enumerate(outcome.trajectories):
+        alone = simulate.simulate(case, seed=5 + k, keep_every=4)
+        full = simulate.simulate(case, seed=5 + k)
+        for name, array in full.arrays().items():
+            expected = array if name == "final_state" else array[::4]
+            np.testing.assert_array_equal(traj.arrays()[name], expected, err_msg=name)
+        _identical(_without_wall(outcome.metrics[k]), _without_wall(metrics.metrics(alone)))
+        reference = metrics.reference_metrics(full)
+        for key in ("rms_cross_track_m", "settled_rms_vertical_track_m", "steps", "saturated_rudder_s"):
+            assert math.isfinite(reference[key]) and outcome.metrics[k][key] == pytest.approx(reference[key], rel=1e-12)
+
+
+def _without_wall(values):
+    return {key: value for key, value in values.items() if key not in ("wall_s", "build")}
+
+
+KERNEL_SCRIPT = """
+import sys, threading
+from vrpguide.simulation import metrics_kernel
+handles = []
+threads = [threading.Thread(target=lambda: handles.append(metrics_kernel.kernel())) for _ in range(8)]
+for thread in threads:
+    thread.start()
+for thread in threads:
+    thread.join()
+print(len(handles), sum(handle is not None for handle in handles), len({id(handle) for handle in handles}))
+"""
+
+
+@requires_compiler
+@pytest.mark.parametrize("cache", ["fresh", "unusable"])
+def test_the_metrics_kernel_is_built_once_for_many_threads_and_without_a_usable_cache(tmp_path, cache):
+    import os
+    import pathlib
+    import subprocess
+    import sys
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    folder = tmp_path / "cache" if cache == "fresh" else tmp_path / "a-file"
+    if cache == "unusable":
+        folder.write_text("not a folder")
+    env = dict(os.environ, PYTHONPATH=str(root), VRPGUIDE_BUILD_DIR=str(folder))
+    result = subprocess.run([sys.executable, "-c", KERNEL_SCRIPT], env=env, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["8", "8", "1"]
+    assert result.stderr.count("compiling the metrics kernel") == 1, result.stderr
+    if cache == "unusable":
+        assert "private temporary folder" in result.stderr

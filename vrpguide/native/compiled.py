@@ -942,21 +942,26 @@ def _first_line(error):
     return lines[-1][:300] if lines else type(error).__name__
 
 
+def build_and_load(sources, names, prefix=None, title="a vrpguide library", compiler=None, fused=False):
+    """:func:`build` then :func:`load`: from the cache, else (the cache unusable) built in a private temporary
+    folder with a one-line notice.  Raises what they raise otherwise."""
+    try:
+        path = build(sources, None, compiler, title, fused=fused)
+        return load(path, names, prefix, fused)
+    except CacheError as error:
+        _notice(f"{error}; building in a private temporary folder instead (set VRPGUIDE_BUILD_DIR to cache it)")
+    with tempfile.TemporaryDirectory(prefix="vrpguide-") as private:
+        path = build(sources, private, compiler, title, keep=False, fused=fused)
+        return load(path, names, prefix, fused)  # the open library outlives its removed file
+
+
 def _build_and_load(vehicle, compiler, fused):
     """The loaded library of ``vehicle``: from the cache, else built in a private temporary folder."""
     from vrpguide.native import registry
 
     names = [entry.name for entry in registry.entries(vehicle)]
-    sources = library_sources(vehicle)
     title = f"the {vehicle.name} library" + (" (fused)" if fused else "")
-    try:
-        path = build(sources, None, compiler, title, fused=fused)
-        return load(path, names, registry.prefix(vehicle), fused)
-    except CacheError as error:
-        _notice(f"{error}; building in a private temporary folder instead (set VRPGUIDE_BUILD_DIR to cache it)")
-    with tempfile.TemporaryDirectory(prefix="vrpguide-") as private:
-        path = build(sources, private, compiler, title, keep=False, fused=fused)
-        return load(path, names, registry.prefix(vehicle), fused)  # the open library outlives its removed file
+    return build_and_load(library_sources(vehicle), names, registry.prefix(vehicle), title, compiler, fused)
 
 
 @functools.cache
@@ -988,7 +993,7 @@ def default_library(vehicle, announce=True, fused=False):
         outcome = _default_outcome(vehicle, fused)
         if outcome.library is None and announce and not outcome.announced:
             outcome.announced = True
-            _notice(f"{outcome.reason}; using the CasADi virtual machine, ~15x slower")
+            _notice(f"{outcome.reason}; using the CasADi virtual machine, ~40x slower")
         return outcome.library
 
 

@@ -150,12 +150,22 @@ def simulate_batch(
     local = threading.local()
     p = scenario.parameter_vector()
 
+    accumulate = simulate.accumulates(int(keep_every)) if keep_every else False
+
     def one(run_seed):
         if stop.is_set():
             raise _Abandoned
         if not hasattr(local, "recording"):  # one per thread, its memory kept from run to run
-            local.recording = simulate.Recording(runner, scenario)
+            local.recording = simulate.Recording(runner, scenario, int(keep_every) if accumulate else 1)
         start = time.perf_counter()
+        if accumulate:  # every k-th row kept as the run goes, the metrics accumulated over every period
+            accumulator = metrics.Accumulator.for_run(scenario)
+            outcome = simulate.run_record(scenario, run_seed, local.recording, p=p, on_chunk=accumulator.feed)
+            wall = time.perf_counter() - start
+            kept = simulate.record_trajectory(
+                scenario, run_seed, local.recording, outcome, wall, accumulator=accumulator
+            )
+            return metrics.metrics(kept), kept
         outcome = simulate.run_record(scenario, run_seed, local.recording, p=p)
         wall = time.perf_counter() - start
         traj = simulate.record_trajectory(scenario, run_seed, local.recording, outcome, wall, trim=False)

@@ -378,10 +378,10 @@ class Accumulator:
         result["settle_time_s"] = self.settle_time
         result["rms_rudder_rad"] = rms(totals[T["sq_rudder"]], count)
         result["rms_stern_plane_rad"] = rms(totals[T["sq_stern"]], count)
-        result["mean_abs_propeller_rpm"] = totals[T["abs_propeller"]] / count if count else nan
+        result["mean_abs_propeller_rpm"] = float(totals[T["abs_propeller"]] / count) if count else nan
         rates = int(totals[T["rates"]]) if count > 1 else 0
-        result["mean_abs_rudder_rate_rad_s"] = totals[T["rate_rudder"]] / rates if rates else nan
-        result["mean_abs_stern_plane_rate_rad_s"] = totals[T["rate_stern"]] / rates if rates else nan
+        result["mean_abs_rudder_rate_rad_s"] = float(totals[T["rate_rudder"]] / rates) if rates else nan
+        result["mean_abs_stern_plane_rate_rad_s"] = float(totals[T["rate_stern"]] / rates) if rates else nan
         for k, label in enumerate(self.input_labels):
             result[f"saturated_{ACTUATOR_NAMES.get(label, label)}_s"] = float(
                 int(totals[T[f"saturated_{k}"]]) * self.step
@@ -421,7 +421,7 @@ class Accumulator:
         if not self.has_lyapunov:
             result.update(dict.fromkeys(names, nan))
         else:
-            share = totals[T["lyapunov_positive"]] / settled if settled else nan
+            share = float(totals[T["lyapunov_positive"]] / settled) if settled else nan
             result.update(zip(names, (share, rms(totals[T["lyapunov_sq"]], settled), largest(
                 totals[T["lyapunov_max"]], count))))  # fmt: skip
         segments = []

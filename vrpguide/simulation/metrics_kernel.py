@@ -387,14 +387,23 @@ EXPORT int vrpguide_metrics_feed(const double* settings, const void* const* colu
 )
 
 
-@functools.cache
+_KERNEL_LOCK = threading.Lock()  # one build, however many threads of a batch ask at once
+
+
 def kernel():
-    """The loaded kernel (``ctypes.CDLL``), or None where it cannot be built or loaded (quietly)."""
+    """The loaded kernel (``ctypes.CDLL``), or None where no compiler can build it (quietly: the NumPy code of
+    :func:`vrpguide.simulation.metrics.reference_metrics` gives the same values).  A cache folder that cannot
+    be used gives a private build, as for the vehicles' libraries."""
+    with _KERNEL_LOCK:
+        return _kernel()
+
+
+@functools.cache
+def _kernel():
     from vrpguide.native import compiled
 
     try:
-        path = compiled.build({"vrpguide_metrics_kernel.c": SOURCE}, title="the metrics kernel")
-        library = compiled.load(path, [])
+        library = compiled.build_and_load({"vrpguide_metrics_kernel.c": SOURCE}, [], title="the metrics kernel")
     except (compiled.BuildError, compiled.CacheError, compiled.LibraryError, OSError):
         return None
     handle = library._cdll

@@ -325,11 +325,36 @@ def _keep_every(value):
     return int(value)
 
 
+def accumulates(keep_every):
+    """Whether a run keeping every ``keep_every``-th row accumulates its metrics as it goes (the compiled
+    metrics kernel, memory that follows the rows kept); without the kernel it records every period and
+    decimates at its end (memory as with every row kept), after a one-line notice, once."""
+    from vrpguide.simulation import metrics_kernel
+
+    if keep_every == 1:
+        return False
+    if metrics_kernel.kernel() is not None:
+        return True
+    _full_resolution_notice()
+    return False
+
+
+@functools.cache
+def _full_resolution_notice():
+    compiled._notice(
+        "the compiled metrics kernel could not be built: keep_every records every period and keeps every k-th row "
+        "at the run's end (the same rows and metrics; memory as without keep_every)"
+    )
+
+
 def simulate_with(runner, scenario, seed=0, progress=False, keep_every=1):
     """:func:`simulate` with a given engine (one of :func:`engine`'s, or one wrapping it, e.g. to time it)."""
     from vrpguide.simulation import metrics
 
     keep_every = _keep_every(keep_every)
+    if keep_every > 1 and not accumulates(keep_every):
+        traj = simulate_with(runner, scenario, seed, progress, 1)
+        return traj.decimated(keep_every, metrics.every_period(metrics.metrics(traj)))
     recording = Recording(runner, scenario, keep_every)
     accumulator = metrics.Accumulator.for_run(scenario) if keep_every > 1 else None
     bar = _progress_bar(scenario.steps, scenario.name) if progress else None

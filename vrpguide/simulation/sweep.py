@@ -174,10 +174,11 @@ class TimeSeries:
                 raise ValueError(f"TimeSeries.units[{name!r}] must give the unit of {name!r} (e.g. 'm', '1')")
 
     def decimated(self, keep_every: int) -> "TimeSeries":
-        """Every ``keep_every``-th sample, starting with the first."""
+        """Every ``keep_every``-th sample, starting with the first (copies: a strided view would keep the whole
+        series alive)."""
         return TimeSeries(
-            np.asarray(self.time, dtype=float)[::keep_every],
-            {name: np.asarray(array)[::keep_every] for name, array in self.values.items()},
+            np.array(np.asarray(self.time, dtype=float)[::keep_every]),
+            {name: np.array(np.asarray(array)[::keep_every]) for name, array in self.values.items()},
             dict(self.units),
         )
 

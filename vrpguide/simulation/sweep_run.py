@@ -145,6 +145,8 @@ def _series(traj):
         "body_vertical_track": traj.body_errors[:, 2],
         "segment": traj.segment.astype(float),
     }
+    # Copies: a column of the record is a view that would keep the whole record's memory alive.
+    values = {name: np.array(column) for name, column in values.items()}
     return TimeSeries(time=np.array(traj.time), values=values, units=dict(TRAJECTORY_UNITS))
 
 

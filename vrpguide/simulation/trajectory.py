@@ -12,6 +12,11 @@ its metrics over every period are then carried in ``every_period_metrics``
 (JSON, see :func:`vrpguide.simulation.metrics.metrics`).  ``backend``,
 ``library``, ``fused`` and ``build_flags`` name the build that computed it.
 
+The arrays of a simulated record are views of the memory the compiled loop
+wrote (no copy): keeping any one of them keeps that whole memory alive (about
+0.7 kB per period).  To keep a column beyond the record, copy it
+(``np.array(traj.errors)``) or keep :meth:`Trajectory.decimated` rows.
+
 ``law`` names the guidance law.  The fields only the VRP law has
 (``integral``, ``lyapunov``, ``velocity_command``, ``force_command``) have no
 columns for the LOS laws, whose own state and log are in ``controller`` and
