@@ -353,3 +353,16 @@ def test_the_metrics_kernel_is_built_once_for_many_threads_and_without_a_usable_
     assert result.stderr.count("compiling the metrics kernel") == 1, result.stderr
     if cache == "unusable":
         assert "private temporary folder" in result.stderr
+
+
+def test_an_unpickled_or_copied_trajectory_is_read_only():
+    import copy
+    import pickle
+
+    traj = simulate.simulate(_short(duration=5.0), seed=0)
+    for other in (pickle.loads(pickle.dumps(traj)), copy.deepcopy(traj)):
+        arrays = other.arrays()
+        assert arrays and not any(array.flags.writeable for array in arrays.values())
+        np.testing.assert_array_equal(other.state, traj.state)
+        with pytest.raises(ValueError):
+            other.errors[0, 0] = 1.0

@@ -102,10 +102,18 @@ class Trajectory:
     build_flags: str  # the compiler flags of the library
 
     def __post_init__(self):
+        self._freeze()
+
+    def _freeze(self):
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False
+
+    def __setstate__(self, state):
+        """Unpickled (a sweep's result from another process) or deep-copied: read-only arrays again."""
+        self.__dict__.update(state)
+        self._freeze()
 
     def column(self, label):
         """The column of ``state`` named ``label`` (e.g. ``"theta"``)."""
