@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from vrpguide.guidance import curves, path
+from vrpguide.loop import closed_loop
 from vrpguide.simulation import scenario
 
 LAYOUT = curves.PIECE_LAYOUT
@@ -280,3 +281,33 @@ def test_curved_paths_need_a_vrp_law():
         with pytest.raises(ValueError, match=f"the {law} law follows straight legs with Euler angles"):
             scenario.builtin("helix-descent").replace(law=law)
     assert scenario.builtin("helix-descent").replace(law="vrp_sideslip").law == "vrp_sideslip"
+
+
+@pytest.mark.parametrize("kind", ["helix", "arc"])
+def test_the_particle_starts_on_the_first_turn_of_a_circle_of_several_turns(kind):
+    """A flat circle repeats itself every turn: the particle starts at the closed-form nearest point of turn 1."""
+    text = scenario.builtin_path("helix-descent").read_text(encoding="utf-8")
+    flat = text.replace("depth_change_per_turn = 20.0", "depth_change_per_turn = 0.0")
+    case = scenario.from_dict(tomllib.loads(flat.replace('kind = "helix"', f'kind = "{kind}"')), "flat")
+    assert case.path.length == pytest.approx(3 * 2 * math.pi * 40.0, rel=1e-12)
+    vrp = np.array(case.initial_position) + np.array(case.settings.vrp)  # level, heading North
+    angle = math.atan2(vrp[1] - 40.0, vrp[0]) - math.radians(-90.0)  # turned clockwise from the start
+    layout = closed_loop.state_layout(case.vehicle, case.law, case.attitude)
+    varpi = case.initial_state()[layout.slice("controller")][0]
+    assert varpi == pytest.approx(40.0 * angle, abs=1e-9)
+
+
+@pytest.mark.parametrize("depth", [0.6, 0.5, 0.3, -0.2])
+def test_a_start_between_two_turns_of_a_helix_starts_the_particle_on_the_first(depth):
+    """1 m per turn: a point ``depth`` below the start is nearer the second turn, but the particle starts on
+    the first (brute force over the first half turn)."""
+    route = _helix(centre=(0.0, 0.0, 0.0), radius=20.0, climb_per_radian=-1.0 / (2 * math.pi), sweep=3 * 2 * math.pi,
+                   start_angle=0.0)  # fmt: skip
+    row = route.pieces()[0]
+    point = curves.piece_position(row, 0.0)[0] + [0.0, 0.0, depth]
+    s = route.initial_arclength(point)
+    grid = np.linspace(0.0, math.pi * route.arclength_per_radian, 2_000_001)
+    brute = grid[np.argmin(np.linalg.norm(curves.piece_position(row, grid) - point, axis=1))]
+    assert s == pytest.approx(brute, abs=1e-4) and s < 1.0
+    # the whole path is still ahead of the particle: three turns
+    assert route.length - s > 3 * 2 * math.pi * route.arclength_per_radian - 1.0

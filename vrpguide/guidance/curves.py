@@ -267,25 +267,66 @@ def continuation(row, length=EXTENSION_LENGTH):
     )
 
 
-def nearest_arclength(row, point, samples=4001):
-    """The arclength (m) in ``[0, L]`` of the point of the piece ``row`` nearest to ``point`` (NED, m).
+def turn_length(row):
+    """The arclength of one turn of the piece ``row``, ``2 pi / omega`` (m; ``inf`` for a straight line).
 
-    Dense sampling, then Newton steps on ``T(s) . (point - p_p(s)) = 0``, kept within the piece.
+    After it the piece's frame (and a circle's point) repeats; a helix advances ``2 pi tau / omega^2`` along
+    its axis per turn.
     """
+    values = PIECE_LAYOUT.split(np.asarray(row, dtype=float))
+    omega = math.hypot(float(values["curvature"][0]), float(values["torsion"][0]))
+    return 2 * math.pi / omega if omega > 0 else math.inf
+
+
+def nearest_arclength(row, point, samples=4001, end=None, margin=0.0):
+    """The arclength (m) in ``[0, end]`` (default ``[0, L]``) of the point of the piece ``row`` nearest to
+    ``point`` (NED, m).
+
+    Dense sampling, then Newton steps on ``T(s) . (point - p_p(s)) = 0``, kept within ``[0, end]``.  With
+    ``margin > 0`` (m) the search starts from the earliest sampled local minimum of the distance that is
+    within ``margin`` of the smallest one, not from the smallest.
+    """
+    point = np.asarray(point, dtype=float)
     length = float(PIECE_LAYOUT.split(np.asarray(row, dtype=float))["length"][0])
-    grid = np.linspace(0.0, length, samples)
-    distance = np.linalg.norm(piece_position(row, grid) - np.asarray(point, dtype=float), axis=1)
-    s = float(grid[int(np.argmin(distance))])
+    end = length if end is None else min(float(end), length)
+    grid = np.linspace(0.0, end, samples)
+    distance = np.linalg.norm(piece_position(row, grid) - point, axis=1)
+    index = int(np.argmin(distance))
+    if margin > 0:
+        lower = np.concatenate(([True], distance[1:] <= distance[:-1]))
+        upper = np.concatenate((distance[:-1] <= distance[1:], [True]))
+        near = np.flatnonzero(lower & upper & (distance <= distance[index] + margin))
+        index = int(near[0])
+    s = float(grid[index])
     curvature = float(PIECE_LAYOUT.split(np.asarray(row))["curvature"][0])
     for _ in range(20):
-        offset = np.asarray(point, dtype=float) - piece_position(row, s)[0]
+        offset = point - piece_position(row, s)[0]
         tangent, normal = (v[0] for v in piece_frame(row, s))
         slope = curvature * float(normal @ offset) - 1.0
         update = float(tangent @ offset) / slope
-        s = min(max(s - update, 0.0), length)
-        if abs(update) < 1e-12 * max(1.0, length):
+        s = min(max(s - update, 0.0), end)
+        if abs(update) < 1e-12 * max(1.0, end):
             break
     return s
+
+
+def first_turn_arclength(row, point):
+    """The particle's start on the piece ``row``: the arclength (m) of its point nearest to ``point`` (NED) on
+    its first turn, ``[0, min(L, 2 pi / omega)]`` (:func:`turn_length`).
+
+    The end of the first turn is the start of the second: when the piece turns more than once, the search
+    starts from the earliest local minimum of the distance within the separation of the turn's two ends
+    (``|p_p(2 pi / omega) - p_p(0)|``, a helix's rise per turn, 0 on a circle) of the smallest, so that a
+    point between two turns of a helix, or at the start of a circle of several turns, starts the particle on
+    the first turn and the whole path is flown.
+    """
+    length = float(PIECE_LAYOUT.split(np.asarray(row, dtype=float))["length"][0])
+    turn = turn_length(row)
+    if turn >= length:
+        return nearest_arclength(row, point)
+    ends = piece_position(row, np.array([0.0, turn]))
+    margin = float(np.linalg.norm(ends[1] - ends[0])) + 1e-9 * max(1.0, turn)
+    return nearest_arclength(row, point, end=turn, margin=margin)
 
 
 # --- path kinds -----------------------------------------------------------------------------------------
@@ -362,8 +403,10 @@ class CurvedPath:
         return np.vstack(points), np.concatenate(pieces), np.concatenate(arclengths)
 
     def initial_arclength(self, point):
-        """The particle's start: the arclength on the first piece nearest to ``point`` (the initial VRP, NED)."""
-        return nearest_arclength(self.pieces()[0], point)
+        """The particle's start: the arclength of the point of the first piece's first turn nearest to ``point``
+        (the initial VRP, NED; :func:`first_turn_arclength`), so that a circle or helix of several turns is
+        flown from its start."""
+        return first_turn_arclength(self.pieces()[0], point)
 
     def segment_angles(self, k):
         """``(chi_p, nu_p)`` (rad) at the start of piece ``k`` (eq. 8)."""
