@@ -1,5 +1,6 @@
 """Curved paths: the pieces' geometry against independent references, the path kinds, their scenario fields."""
 
+import dataclasses
 import math
 import tomllib
 
@@ -183,8 +184,8 @@ def test_collinear_waypoints_get_no_arc():
          "pieces 0 and 1 do not join: the end of piece 0 is 1 m"),
         (lambda: curves.PiecewisePath([[0, 0, 0, 1, 0, 0, 0, 1, 0.5, 0, 0, 10]]), "must be unit vectors"),
         (lambda: curves.PiecewisePath([[0, 0, 0, 1, 0, 0, 0, 0, 1, -0.1, 0, 10]]), "curvature must be >= 0"),
-        (lambda: curves.PiecewisePath([[0, 0, 0, 1, 0, 0, 0, 0, 1, 1e-14, 0, 10]]), "at least 1e-12 1/m"),
-        (lambda: curves.PiecewisePath([[0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0]]), "length must be > 0 m"),
+        (lambda: curves.PiecewisePath([[0, 0, 0, 1, 0, 0, 0, 0, 1, 1e-14, 0, 10]]), r"in \[1e-12, 1e\+06\] 1/m"),
+        (lambda: curves.PiecewisePath([[0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0]]), r"length must be in \(0, "),
     ],
 )  # fmt: skip
 def test_invalid_paths_are_refused_naming_the_field_and_range(build, message):
@@ -267,10 +268,12 @@ def test_curved_paths_round_trip_through_toml(route):
 
 def test_the_euler_attitude_refuses_a_path_through_the_vertical():
     loop = scenario.builtin("vertical-loop")
-    with pytest.raises(ValueError, match=r'climbs at 89.9\d deg .* set \[simulation\] attitude = "quaternion"'):
+    with pytest.raises(
+        ValueError, match=r'dives at 90 deg \(piece 1, 62.83 m .* set \[simulation\] attitude = "quaternion"'
+    ):
         loop.replace(attitude="euler")
     text = scenario.to_toml(loop).replace('attitude = "quaternion"', 'attitude = "euler"')
-    with pytest.raises(scenario.ScenarioError, match=r"\[path\]: the path climbs at"):
+    with pytest.raises(scenario.ScenarioError, match=r"\[path\]: the path dives at"):
         scenario.from_dict(tomllib.loads(text), "file")
     # a helix well within the limit is accepted with Euler angles
     assert scenario.Scenario("ok", path=_helix()).attitude == "euler"
@@ -311,3 +314,53 @@ def test_a_start_between_two_turns_of_a_helix_starts_the_particle_on_the_first(d
     assert s == pytest.approx(brute, abs=1e-4) and s < 1.0
     # the whole path is still ahead of the particle: three turns
     assert route.length - s > 3 * 2 * math.pi * route.arclength_per_radian - 1.0
+
+
+def test_the_steepest_point_of_a_piece_is_that_of_dense_sampling(rng):
+    """The closed form of :func:`curves.steepest_point` against brute force (1e6 samples of the tangent)."""
+    for _ in range(30):
+        row = _random_piece(rng)
+        s, elevation = curves.steepest_point(row)
+        grid = np.linspace(0.0, row[LAYOUT.slice("length")][0], 1_000_001)
+        tangents, _ = curves.piece_frame(row, grid)
+        sampled = np.arctan2(-tangents[:, 2], np.hypot(tangents[:, 0], tangents[:, 1]))
+        worst = int(np.argmax(np.abs(sampled)))
+        assert abs(elevation) == pytest.approx(abs(sampled[worst]), abs=1e-9)
+        assert abs(elevation) >= abs(sampled[worst]) - 1e-15
+    # a vertical loop of radius 40 m diving first: straight down a quarter turn in, its steepest point
+    loop = curves.vertical_loop((0.0, 0.0, 10.0), 0.0, 40.0, 60.0, 80.0).design_pieces()[1]
+    assert curves.steepest_point(loop) == pytest.approx((40.0 * math.pi / 2, -math.pi / 2), abs=1e-12)
+    # a helix about a vertical axis climbs at atan(h / R) everywhere
+    assert curves.steepest_point(_helix().pieces()[0])[1] == pytest.approx(math.atan2(-1.6, 15.0), abs=1e-15)
+
+
+def test_a_path_through_the_vertical_refuses_cross_and_vertical_track_integral_action():
+    """The path frame turns 180 deg about a vertical tangent (chi_p jumps by pi): z_int[1:3] would push the
+    wrong way after it, so such gains are refused; along-track integral action and any K_p are accepted."""
+    loop = scenario.builtin("vertical-loop")
+    for k_i in ((0.0, 0.05, 0.05), (0.0, 0.05, 0.0), (0.0, 0.0, 0.01)):
+        settings = dataclasses.replace(loop.settings, k_i=k_i)
+        with pytest.raises(ValueError, match=r"\[guidance\] k_i = .* passes the vertical .* k_i\[1\] and k_i\[2\]"):
+            loop.replace(settings=settings)
+    kept = loop.replace(settings=dataclasses.replace(loop.settings, k_i=(0.05, 0.0, 0.0), k_p=(0.2, 0.5, 0.1)))
+    assert kept.settings.k_i == (0.05, 0.0, 0.0)
+    text = scenario.to_toml(loop).replace("k_i = [0.0, 0.0, 0.0]", "k_i = [0.0, 0.05, 0.05]")
+    with pytest.raises(scenario.ScenarioError, match=r"\[guidance\] k_i"):
+        scenario.from_dict(tomllib.loads(text), "file")
+    # a helix (never vertical) keeps its integral action
+    assert scenario.builtin("helix-descent").settings.k_i[1] > 0
+
+
+@pytest.mark.parametrize(
+    ("row", "message"),
+    [
+        ([0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 10], "piece 0 is a vertical line: its azimuth chi_p"),
+        ([0, 0, 0, 0, 0, -1, 1, 0, 0, 0, 0, 10], "piece 0 is a vertical line"),
+        ([0, 0, 0, 1, 0, 0, 0, 0, 1, 1e200, 0, 10], r"curvature must be 0 or curvature in \[1e-12, 1e\+06\] 1/m"),
+        ([0, 0, 0, 1, 0, 0, 0, 0, 1, 0.1, -2e6, 10], r"torsion must be 0 or \|torsion\| in \[1e-12, 1e\+06\]"),
+        ([0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1e300], r"length must be in \(0, 1e\+11\] m, got 1e\+300"),
+    ],
+)
+def test_pieces_out_of_range_are_refused_naming_the_field_and_range(row, message):
+    with pytest.raises(ValueError, match=message):
+        curves.PiecewisePath([row])

@@ -46,14 +46,18 @@ Path kinds (every field SI and radians, NED):
 * :class:`PiecewisePath` (``kind = "pieces"``): any chain of pieces, e.g. a
   vertical loop (:func:`vertical_loop`).
 
-A vertical tangent (a vertical loop or dive) has no azimuth ``chi_p``
-(eq. 8a): there ``atan2(0, 0) = 0`` gives a frame whose x axis is still the
-tangent; the cross- and vertical-track axes turn about the tangent as the
-path passes the vertical (``y_e`` and ``z_e`` change sign, ``|[y_e, z_e]|`` does
-not), harmless for equal ``K_p`` gains across and below the path and no
-integral action there (then ``lambda_1`` depends on the tangent only:
-``R_p K_p R_p^T = k I + (k_x - k) T T^T``); the integral's cross- and
-vertical-track axes would turn with the frame.
+A vertical tangent (a vertical loop) has no azimuth ``chi_p`` (eq. 8a):
+there ``atan2(0, 0) = 0``, and as the path passes the vertical ``chi_p``
+jumps by pi, so the path frame turns 180 deg about the tangent: ``y_e`` and
+``z_e`` change sign, ``|[y_e, z_e]|`` does not.  Any diagonal ``K_p`` is
+unchanged by that turn (``diag(k_x, k_y, k_z)`` commutes with ``diag(1, -1,
+-1)``), so the command does not jump; the integral ``z_int[1:3]`` does not
+change sign and would push the wrong way after the vertical point, so a
+scenario whose curved path passes within 1 deg of the vertical refuses
+``k_i[1] > 0`` or ``k_i[2] > 0``.  A vertical *straight* piece has no azimuth
+anywhere and is refused (:class:`PiecewisePath`); a curved piece only passes
+the vertical.  The steepest point of every piece is in closed form
+(:func:`steepest_point`).
 """
 
 import dataclasses
@@ -77,6 +81,9 @@ STEP_UNIT_TOLERANCE = 1e-6  # the same, checked by the compiled step on every pe
 JOIN_TOLERANCE = 1e-6  # m and rad: consecutive pieces must join within this (position and tangent)
 SMALLEST_RATE = 1e-12  # 1/m: a nonzero curvature or torsion must be at least this (omega^2 must not underflow)
 LARGEST_RADIUS = 1e6  # m, the largest radius of a helix, arc or fillet
+LARGEST_RATE = 1 / 1e-6  # 1/m: the largest curvature and |torsion| of a piece (a radius of 1 um)
+LONGEST_PIECE = 1e11  # m, the longest piece (longer than any helix its fields allow: 1e4 turns of 1.5e6 m)
+VERTICAL_TOLERANCE = 1e-9  # a straight piece whose tangent has a horizontal part <= this is vertical (-)
 BODY_NEWTON_STEPS = 2  # Newton iterations projecting the body origin on the piece (from the particle)
 
 PIECE_LAYOUT = Layout(
@@ -265,6 +272,38 @@ def continuation(row, length=EXTENSION_LENGTH):
     return piece_row(
         piece_position(row, end)[0], tangents[0], normal, values["curvature"][0], values["torsion"][0], length, 0.0
     )
+
+
+def steepest_point(row):
+    """``(s, nu_p)``: the arclength (m) and elevation (rad, eq. 8b, positive climbs) of the steepest point of the
+    piece ``row`` (the largest ``|nu_p|``; the earliest of equals), in closed form.
+
+    By the module docstring the tangent's down component is ``T_z(s) = A + B cos(omega s) + C sin(omega s)``
+    with ``A = T_0z - B``, ``B = (kappa^2 T_0z - kappa tau B_0z) / omega^2``, ``C = kappa N_0z / omega``, so its
+    extremes are at ``omega s = atan2(C, B)`` and that plus ``pi``: the candidates are those within the piece
+    and its two ends (a helix about a vertical axis has ``B = C = 0``, a constant elevation).
+    """
+    values = PIECE_LAYOUT.split(np.asarray(row, dtype=float))
+    curvature, torsion = float(values["curvature"][0]), float(values["torsion"][0])
+    length = float(values["length"][0])
+    candidates = [0.0, length]
+    omega = math.hypot(curvature, torsion)
+    if omega > 0:
+        tangent_z, normal_z = float(values["tangent"][2]), float(values["normal"][2])
+        binormal_z = float(np.cross(values["tangent"], values["normal"])[2])
+        cosine = (curvature**2 * tangent_z - curvature * torsion * binormal_z) / omega**2
+        sine = curvature * normal_z / omega
+        if math.hypot(cosine, sine) > 0:
+            phase = math.atan2(sine, cosine)
+            for extreme in (phase, phase + math.pi):
+                s = (extreme % (2 * math.pi)) / omega
+                if s <= length:
+                    candidates.append(s)
+    candidates = np.array(sorted(candidates))
+    tangents, _ = piece_frame(row, candidates)
+    elevation = np.arctan2(-tangents[:, 2], np.hypot(tangents[:, 0], tangents[:, 1]))
+    steepest = int(np.flatnonzero(np.abs(elevation) >= np.max(np.abs(elevation)) - 1e-12)[0])
+    return float(candidates[steepest]), float(elevation[steepest])
 
 
 def turn_length(row):
@@ -604,8 +643,11 @@ class PiecewisePath(CurvedPath):
     ValueError
         Non-finite entries, a tangent or normal that is not a unit vector, a
         normal not perpendicular to the tangent (to 1e-9), a negative curvature,
-        a curvature or torsion in ``(0, 1e-12)`` 1/m, a length not > 0, or
-        pieces that do not join (position or tangent off by more than 1e-6).
+        a curvature or ``|torsion|`` neither 0 nor in ``[1e-12, 1e6]`` 1/m
+        (:data:`SMALLEST_RATE`, :data:`LARGEST_RATE`), a length outside ``(0,
+        1e11]`` m (:data:`LONGEST_PIECE`), a vertical straight piece (no azimuth,
+        eq. 8a), or pieces that do not join (position or tangent off by more
+        than 1e-6).
     """
 
     rows: np.ndarray
@@ -634,10 +676,19 @@ class PiecewisePath(CurvedPath):
             if curvature < 0:
                 raise ValueError(f"piece {k}: curvature must be >= 0 (1/m), got {curvature}")
             for name, value in (("curvature", curvature), ("torsion", torsion)):
-                if 0 < abs(value) < SMALLEST_RATE:
-                    raise ValueError(f"piece {k}: {name} must be 0 or at least {SMALLEST_RATE} 1/m, got {value}")
-            if not length > 0:
-                raise ValueError(f"piece {k}: length must be > 0 m, got {length}")
+                if 0 < abs(value) < SMALLEST_RATE or abs(value) > LARGEST_RATE:
+                    bound = "|torsion|" if name == "torsion" else name
+                    raise ValueError(
+                        f"piece {k}: {name} must be 0 or {bound} in [{SMALLEST_RATE}, {LARGEST_RATE:.0e}] 1/m, "
+                        f"got {value}"
+                    )
+            if not 0 < length <= LONGEST_PIECE:
+                raise ValueError(f"piece {k}: length must be in (0, {LONGEST_PIECE:.0e}] m, got {length}")
+            if curvature == 0 and math.hypot(tangent[0], tangent[1]) <= VERTICAL_TOLERANCE:
+                raise ValueError(
+                    f"piece {k} is a vertical line: its azimuth chi_p (eq. 8a) is undefined; give it a horizontal "
+                    "extent (a curved piece may pass the vertical)"
+                )
             checked.append(piece_row(values["start"], tangent, normal, curvature, torsion, length))
         for k in range(len(checked) - 1):
             end = float(checked[k][PIECE_LAYOUT.slice("length")][0])

@@ -147,6 +147,8 @@ class Scenario:
             )
         if self.structure == curves.CURVES and self.attitude == kinematics.EULER:
             _check_euler_path(self.path)
+        if self.structure == curves.CURVES:
+            _check_vertical_integral(self.path, self.settings)
         if not isinstance(self.los, LosSettings):
             raise ValueError("los must be a vrpguide.loop.los_settings.LosSettings")
         self.los.check_for(self.vehicle)
@@ -251,20 +253,40 @@ class Scenario:
 
 
 def _check_euler_path(route):
-    """Raise unless the curved path ``route`` stays within the Euler-angle pitch limit (eq. 2b: singular at 90 deg)."""
+    """Raise unless the curved path ``route`` stays within the Euler-angle pitch limit (eq. 2b: singular at 90 deg).
+
+    The steepest point of each piece is in closed form (:func:`vrpguide.guidance.curves.steepest_point`).
+    """
     limit = closed_loop.EULER_PITCH_LIMIT
     for k, row in enumerate(route.design_pieces()):
-        length = float(row[curves.PIECE_LAYOUT.slice("length")][0])
-        arclengths = np.linspace(0.0, length, max(3, int(length / 0.05) + 1))
-        tangents, _ = curves.piece_frame(row, arclengths)
-        elevation = np.arctan2(-tangents[:, 2], np.hypot(tangents[:, 0], tangents[:, 1]))
-        worst = int(np.argmax(np.abs(elevation)))
-        if abs(elevation[worst]) >= limit:
+        arclength, elevation = curves.steepest_point(row)
+        if abs(elevation) >= limit:
             raise ValueError(
-                f"the path {'dives' if elevation[worst] < 0 else 'climbs'} at {math.degrees(abs(elevation[worst])):.4g}"
-                f" deg (piece {k}, {arclengths[worst]:.4g} m from its start): a vehicle following it pitches beyond "
+                f"the path {'dives' if elevation < 0 else 'climbs'} at {math.degrees(abs(elevation)):.4g}"
+                f" deg (piece {k}, {arclength:.4g} m from its start): a vehicle following it pitches beyond "
                 f"{math.degrees(limit):.4g} deg, where the Euler-angle rates (eq. 2b) are singular; set [simulation] "
                 'attitude = "quaternion" (Scenario(attitude="quaternion"))'
+            )
+
+
+def _check_vertical_integral(route, settings):
+    """Raise if the curved path ``route`` passes the vertical (within 1 deg) with cross- or vertical-track
+    integral action.
+
+    At a vertical tangent ``chi_p`` (eq. 8a) jumps by pi: the path frame turns 180 deg about the tangent,
+    ``y_e`` and ``z_e`` change sign, and ``z_int[1:3]``, which does not, would then push the wrong way.
+    """
+    if settings.k_i[1] == 0 and settings.k_i[2] == 0:
+        return
+    limit = closed_loop.EULER_PITCH_LIMIT
+    for k, row in enumerate(route.design_pieces()):
+        arclength, elevation = curves.steepest_point(row)
+        if abs(elevation) >= limit:
+            raise ValueError(
+                f"[guidance] k_i = {list(settings.k_i)}: the path passes the vertical (piece {k}, "
+                f"{arclength:.4g} m from its start, {math.degrees(abs(elevation)):.4g} deg), where its frame "
+                "turns 180 deg about the tangent (chi_p of eq. 8a jumps by pi) and the cross- and vertical-track "
+                "integrals would push the wrong way; k_i[1] and k_i[2] must be 0 on this path"
             )
 
 
