@@ -234,9 +234,25 @@ def test_helix_fields_of_a_scenario_file():
         ({"waypoints": "[[0, 0, 0], [50, 0, 0]]", "acceptance_radius": 5, "turn_radius": 5},
          "give acceptance_radius or turn_radius, not acceptance_radius and turn_radius"),
         ({"waypoints": "[[0, 0, 0], [50, 0, 0]]"}, "needs acceptance_radius or turn_radius"),
+        ({"kind": '"helix"', "centre": "[0, 0, 0]", "radius": 5, "turns": -1},
+         r"\[path\]: turns must be a finite number in \(0.0, 10000.0\], got -1"),
+        ({"kind": '"helix"', "centre": "[0, 0, 0]", "radius": 5, "turns": 1, "depth_change_per_turn": 1e9},
+         r"depth_change_per_turn must be a finite number in \[-6283185.3\d*, 6283185.3\d*\] m, got 1"),
+        ({"kind": '"helix"', "centre": "[0, 0, 0]", "radius": 5, "turns": 1, "start_angle_deg": "nan"},
+         r"start_angle_deg must be a finite number in \[-360.0, 360.0\] deg, got nan"),
+        ({"kind": '"helix"', "centre": "[0, 0, 0]", "radius": 5, "sweep_deg": -90},
+         r"sweep_deg must be a finite number in \(0.0, 3600000.0\] deg, got -90"),
+        ({"kind": '"arc"', "centre": "[0, 0, 0]", "radius": 5, "turns": 3, "depth_change_per_turn": 20.0},
+         r'kind = "arc" is a circular arc \(no climb\): depth_change_per_turn must be 0, got 20.0'),
+        ({"kind": '"helix"', "centre": "[0, 0, 0]", "radius": 5, "turns": 1}, r"\[initial\] varpi: initial_varpi "
+         r"must be a finite number in \[0.0, 31.4\d*\] m \(the first piece\), got -1"),
     ],
 )  # fmt: skip
 def test_invalid_path_fields_name_the_field(table, message):
+    if "varpi" in message:
+        with pytest.raises(scenario.ScenarioError, match=message):
+            scenario.from_dict(_toml(table, "[initial]\nvarpi = -1.0"))
+        return
     with pytest.raises(scenario.ScenarioError, match=message):
         scenario.from_dict(_toml(table))
 
@@ -364,3 +380,16 @@ def test_a_path_through_the_vertical_refuses_cross_and_vertical_track_integral_a
 def test_pieces_out_of_range_are_refused_naming_the_field_and_range(row, message):
     with pytest.raises(ValueError, match=message):
         curves.PiecewisePath([row])
+
+
+def test_a_check_of_the_attitude_or_the_law_names_its_section_on_a_curved_path():
+    helix = {"kind": '"helix"', "centre": "[0, 40, 0]", "radius": 40, "turns": 1}
+    nps = tomllib.loads('name = "c"\nvehicle = "npsauv"\n[path]\n' + "\n".join(f"{k} = {v}" for k, v in helix.items())
+                        + '\n[guidance]\nlaw = "ilos"\n[simulation]\nattitude = "quaternion"\n')  # fmt: skip
+    with pytest.raises(scenario.ScenarioError, match=r"\[simulation\]: attitude 'quaternion': the NPS AUV"):
+        scenario.from_dict(nps)
+    with pytest.raises(scenario.ScenarioError, match=r"\[guidance\]: law 'ilos': the ilos law follows straight"):
+        scenario.from_dict(_toml(helix, '[guidance]\nlaw = "ilos"'))
+    with pytest.raises(scenario.ScenarioError, match=r"\[guidance\]: law 'alos3d'"):
+        scenario.from_dict(_toml({"waypoints": "[[0, 0, 0], [50, 0, 0]]", "acceptance_radius": 5},
+                                 '[guidance]\nlaw = "alos3d"\n[simulation]\nattitude = "quaternion"'))  # fmt: skip

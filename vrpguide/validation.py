@@ -73,15 +73,16 @@ def scalar(
     below = number <= low if low_open else number < low
     above = number >= high if high_open else number > high
     if not math.isfinite(number) or below or above:
-        raise ValueError(
-            f"{name} must be a finite number {_interval_text(low, high, low_open, high_open, unit)}, got {value}"
-        )
+        interval = _interval_text(low, high, low_open, high_open, unit)
+        raise ValueError(f"{name} must be a finite number{' ' + interval if interval else ''}, got {value}")
     return number
 
 
 def angle(value, name):
     """``value`` as a finite angle (rad) in ``[-2 pi, 2 pi]``; a larger one is taken for degrees given by mistake."""
-    number = scalar(value, name, unit="rad")
+    number = scalar(value, name, unit="rad")  # a number
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be a finite angle in radians in [-2 pi, 2 pi], got {value!r}")
     if abs(number) > 2 * math.pi:
         raise ValueError(
             f"{name} must be an angle in radians in [-2 pi, 2 pi], got {value!r} "

@@ -94,8 +94,10 @@ class Scenario:
     100).  ``law`` is the guidance law (``"vrp"``, ``"alos3d"``, ``"ilos"``);
     ``settings`` holds the VRP law's tunables and those every law shares,
     ``los`` the LOS laws' (:class:`~vrpguide.loop.los_settings.LosSettings`).
-    ``initial_varpi`` (m) places the particle on the first segment;
-    ``None`` puts it at the projection of the initial VRP, so that the
+    ``initial_varpi`` (m) places the particle on the first segment (on a
+    curved path: in ``[0, L]`` of the first piece); ``None`` puts it at the
+    projection of the initial VRP (on a curved path, on the first turn of
+    the first piece), so that the
     along-track error starts at zero.  ``initial_actuators`` (one value per
     vehicle input; default zero) start the rate limiter and, for a vehicle with
     actuator states, the actuators themselves; the LOS laws' propeller ramp
@@ -168,7 +170,10 @@ class Scenario:
             validation.regular_pitch(attitude[1], "initial_attitude[1]")
         inputs = self.vehicle.input_layout
         validation.vector(self.initial_actuators, "initial_actuators", inputs.size, inputs.labels)
-        if self.initial_varpi is not None:
+        if self.initial_varpi is not None and self.structure == curves.CURVES:
+            first = float(self.path.segment_lengths[0])  # the particle starts on the first piece
+            validation.scalar(self.initial_varpi, "initial_varpi", 0.0, first, unit="m (the first piece)")
+        elif self.initial_varpi is not None:
             validation.scalar(self.initial_varpi, "initial_varpi", unit="m")
         validation.scalar(self.duration, "duration", low=0.0, low_open=True, unit="s")
         steps = self.duration / self.settings.step
@@ -588,11 +593,14 @@ def from_dict(data, source="<scenario>"):
     model_scales = tuple((key[: -len("_scale")], value) for key, value in model_table.items())
     defaults = Scenario.__dataclass_fields__
     starts = {f"initial_{key}": initial.get(key, defaults[f"initial_{key}"].default) for key in sorted(_INITIAL)}
-    base = _field(
-        source,
-        "[path]",
-        lambda: Scenario(name="check", path=waypoints, settings=tunables, vehicle=vehicle, attitude=attitude, law=law),
-    )
+    # each check under the section of its field: the attitude, then the path, then the law and gains on it
+    straight = mission.WaypointPath([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]], 1.0)
+    check = {"name": "check", "vehicle": vehicle, "attitude": attitude}
+    _field(source, "[simulation]", lambda: Scenario(path=straight, **check))
+    _field(source, "[guidance]", lambda: Scenario(path=straight, settings=tunables, law=law, **check))
+    along_only = dataclasses.replace(tunables, k_i=(tunables.k_i[0], 0.0, 0.0))
+    on_path = _field(source, "[path]", lambda: Scenario(path=waypoints, settings=along_only, **check))
+    base = _field(source, "[guidance]", lambda: on_path.replace(settings=tunables, law=law))
     for key in sorted(_INITIAL):
         _field(source, f"[initial] {key}", lambda: base.replace(**{f"initial_{key}": starts[f"initial_{key}"]}))
     values = {
@@ -652,6 +660,7 @@ def _path(table, source, vehicle):
     given("radius")
     options = {"kind": kind, "finish": finish}
     climb = given("climb_per_radian", "depth_change_per_turn", needed=False)
+    _field(source, "[path]", lambda: _check_helix_fields(table, kind, climb))
     if climb == "climb_per_radian":
         options["climb_per_radian"] = path_table[climb]
     elif climb is not None:
@@ -666,6 +675,29 @@ def _path(table, source, vehicle):
     return _field(
         source, "[path]", lambda: curves.HelixPath(centre=path_table["centre"], radius=path_table["radius"], **options)
     )
+
+
+HELIX_TURNS = 1e4  # the most turns of a helix or arc (curves.HelixPath: sweep <= 2 pi 1e4 rad)
+
+
+def _check_helix_fields(table, kind, climb):
+    """Check the helix fields as written (before conversion: ``turns``, ``depth_change_per_turn`` and the
+    ``_deg`` fields), so that a message names the field of the file; an arc has no climb."""
+    largest = curves.LARGEST_RADIUS
+    ranges = {
+        "turns": (0.0, HELIX_TURNS, ""),
+        "sweep_deg": (0.0, 360.0 * HELIX_TURNS, "deg"),
+        "depth_change_per_turn": (-2 * math.pi * largest, 2 * math.pi * largest, "m"),
+        "start_angle_deg": (-360.0, 360.0, "deg"),
+    }
+    for name, (low, high, unit) in ranges.items():
+        if name in table:
+            validation.scalar(table[name], name, low, high, low_open=name in ("turns", "sweep_deg"), unit=unit)
+    if kind == "arc" and climb is not None and table[climb] != 0:
+        raise ValueError(
+            f'kind = "arc" is a circular arc (no climb): {climb} must be 0, got {table[climb]!r}; for a climb or '
+            'descent write kind = "helix"'
+        )
 
 
 def to_toml(scenario):
