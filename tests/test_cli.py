@@ -384,3 +384,24 @@ def test_a_step_response_runs_until_it_settles(capsys):
                      "--json"]) == 0  # fmt: skip
     record = json.loads(capsys.readouterr().out)
     assert record["settings"]["duration_s"] == 30.0 and record["measures"]["pitch_end_variation_percent"] > 1.0
+
+
+@pytest.mark.parametrize("name", ["helix-descent", "vertical-loop"])
+def test_backend_compiled_on_a_variant_checks_the_variant_not_the_committed_library(name, monkeypatch):
+    """A curved or quaternion run uses its variant: --backend compiled and --fused must check that library."""
+    from vrpguide.native import compiled, variants
+
+    case = scenario.builtin(name)
+    asked = []
+
+    def committed(*args, **kwargs):
+        raise AssertionError("the committed library was checked for a variant's run")
+
+    monkeypatch.setattr(compiled, "default_library", committed)
+    monkeypatch.setattr(variants, "library", lambda variant, announce=True, fused=False: asked.append(variant))
+    monkeypatch.setattr(variants, "unavailable_reason", lambda variant, fused=False: "no build in this test")
+    for fused, backend in ((False, "compiled"), (True, "auto")):
+        with pytest.raises(RuntimeError, match=r"backend 'compiled'.* is not available: no build in this test"):
+            cli._require_compiled(case, backend, fused)
+    expected = variants.Variant(case.vehicle, case.law, case.attitude, case.structure)
+    assert asked == [expected, expected]

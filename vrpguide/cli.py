@@ -124,13 +124,22 @@ def _signals_set(event):
 
 
 def _require_compiled(case, backend, fused=False):
-    """For ``--backend compiled`` (and ``--fused``): the library must exist; one error, no fallback notice."""
-    from vrpguide.native import compiled
+    """For ``--backend compiled`` (and ``--fused``): the library the run uses must exist (the committed one, or
+    the variant of a curved path or quaternion attitude); one error, no fallback notice."""
+    from vrpguide.native import compiled, variants
 
     if fused and backend == "vm":
         raise ValueError("--fused needs the compiled backend (--backend auto or compiled), not vm")
-    if (backend == "compiled" or fused) and compiled.default_library(case.vehicle, False, fused) is None:
-        reason = compiled.unavailable_reason(case.vehicle, fused)
+    if not (backend == "compiled" or fused):
+        return
+    if case.is_committed_structure:
+        available = compiled.default_library(case.vehicle, False, fused) is not None
+        reason = None if available else compiled.unavailable_reason(case.vehicle, fused)
+    else:
+        variant = variants.Variant(case.vehicle, case.law, case.attitude, case.structure)
+        available = variants.library(variant, False, fused) is not None
+        reason = None if available else variants.unavailable_reason(variant, fused)
+    if not available:
         raise RuntimeError(f"backend 'compiled'{' (fused)' if fused else ''} is not available: {reason}")
 
 
