@@ -721,8 +721,8 @@ def vertical_loop(start, heading, radius, approach, exit_length, downward=True):
     ``start`` (NED, m), ``heading`` (rad, the course of the level legs),
     ``radius`` (m) of the loop, ``approach`` and ``exit_length`` (m) of the
     level legs.  ``downward``: the loop first dives (the vehicle pitches nose
-    down through -90 deg, is inverted at the bottom, climbs back through +90
-    deg); else it first climbs.  A whole loop ends where it began, so the
+    down through -90 deg, climbs back through +90 deg); else it first
+    climbs.  A whole loop ends where it began, so the
     exit leg continues the approach line.
     """
     forward = np.array([math.cos(heading), math.sin(heading), 0.0])
