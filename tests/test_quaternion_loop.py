@@ -78,8 +78,15 @@ def test_the_quaternion_stays_a_unit_quaternion():
     traj = simulate.simulate(scenario.builtin("paper-current").replace(attitude="quaternion", duration=200.0), seed=2)
     quaternion = traj.state[:, [traj.state_labels.index(label) for label in variant_run.QUATERNION_LABELS]]
     assert np.abs(np.linalg.norm(quaternion, axis=1) - 1).max() < 4e-16
-    angles = variant_run.quaternion_euler(quaternion)
-    np.testing.assert_array_equal(angles, traj.state[:, 9:12])  # the record's angles are the quaternion's
+    # the record's Euler angles are the quaternion's attitude: R(phi, theta, psi) = R(q), with R(q) = I +
+    # 2 eta S(eps) + 2 S(eps)^2 (Fossen 2021, eq. 2.65), and theta on the canonical branch
+    angles = traj.state[:, 9:12]
+    assert np.all(np.abs(angles[:, 1]) <= math.pi / 2)
+    for k in range(0, traj.state.shape[0], 97):
+        eta, eps = quaternion[k, 0], quaternion[k, 1:]
+        skew = np.array([[0, -eps[2], eps[1]], [eps[2], 0, -eps[0]], [-eps[1], eps[0], 0]])
+        rotation = np.eye(3) + 2 * eta * skew + 2 * skew @ skew
+        np.testing.assert_allclose(_angles_to_rotation(*angles[k]), rotation, rtol=0, atol=1e-12)
 
 
 def _nose(traj):

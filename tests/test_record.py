@@ -281,3 +281,28 @@ def test_the_command_line_keeps_every_kth_row_and_names_the_fused_build(tmp_path
     assert "--keep-every must be > 0" in capsys.readouterr().err
     assert cli.main(["simulate", "paper-current", "--backend", "vm", "--fused"]) == 2
     assert "--fused needs the compiled backend" in capsys.readouterr().err
+
+
+def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
+    """A batch's threads on a cold cache ask for the kernel together: one build, not one per thread."""
+    import threading
+    import time
+
+    builds = []
+
+    def slow_build(*args, **kwargs):
+        builds.append(threading.get_ident())
+        time.sleep(0.2)
+        raise compiled.BuildError("no build in this test")
+
+    monkeypatch.setattr(compiled, "build", slow_build)
+    metrics_kernel._kernel.cache_clear()
+    try:
+        threads = [threading.Thread(target=metrics_kernel.kernel) for _ in range(4)]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        assert len(builds) == 1 and metrics_kernel.kernel() is None
+    finally:
+        metrics_kernel._kernel.cache_clear()  # the next caller builds (or finds) the real kernel

@@ -387,9 +387,21 @@ EXPORT int vrpguide_metrics_feed(const double* settings, const void* const* colu
 )
 
 
-@functools.cache
+_KERNEL_LOCK = threading.Lock()  # a batch's threads ask for the kernel at once: build it once
+
+
 def kernel():
-    """The loaded kernel (``ctypes.CDLL``), or None where it cannot be built or loaded (quietly)."""
+    """The loaded kernel (``ctypes.CDLL``), or None where it cannot be built or loaded (quietly).
+
+    Built (or found in the cache) once per process, under a lock, so that the threads of a batch on a cold
+    cache do not each compile it.
+    """
+    with _KERNEL_LOCK:
+        return _kernel()
+
+
+@functools.cache
+def _kernel():
     from vrpguide.native import compiled
 
     try:
