@@ -366,3 +366,28 @@ def test_an_unpickled_or_copied_trajectory_is_read_only():
         np.testing.assert_array_equal(other.state, traj.state)
         with pytest.raises(ValueError):
             other.errors[0, 0] = 1.0
+
+
+def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
+    """A batch's threads on a cold cache ask for the kernel together: one build, not one per thread."""
+    import threading
+    import time
+
+    builds = []
+
+    def slow_build(*args, **kwargs):
+        builds.append(threading.get_ident())
+        time.sleep(0.2)
+        raise compiled.BuildError("no build in this test")
+
+    monkeypatch.setattr(compiled, "build", slow_build)
+    metrics_kernel._kernel.cache_clear()
+    try:
+        threads = [threading.Thread(target=metrics_kernel.kernel) for _ in range(4)]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        assert len(builds) == 1 and metrics_kernel.kernel() is None
+    finally:
+        metrics_kernel._kernel.cache_clear()  # the next caller builds (or finds) the real kernel

@@ -46,14 +46,18 @@ Path kinds (every field SI and radians, NED):
 * :class:`PiecewisePath` (``kind = "pieces"``): any chain of pieces, e.g. a
   vertical loop (:func:`vertical_loop`).
 
-A vertical tangent (a vertical loop or dive) has no azimuth ``chi_p``
-(eq. 8a): there ``atan2(0, 0) = 0`` gives a frame whose x axis is still the
-tangent; the cross- and vertical-track axes turn about the tangent as the
-path passes the vertical (``y_e`` and ``z_e`` change sign, ``|[y_e, z_e]|`` does
-not), harmless for equal ``K_p`` gains across and below the path and no
-integral action there (then ``lambda_1`` depends on the tangent only:
-``R_p K_p R_p^T = k I + (k_x - k) T T^T``); the integral's cross- and
-vertical-track axes would turn with the frame.
+A vertical tangent (a vertical loop) has no azimuth ``chi_p`` (eq. 8a):
+there ``atan2(0, 0) = 0``, and as the path passes the vertical ``chi_p``
+jumps by pi, so the path frame turns 180 deg about the tangent: ``y_e`` and
+``z_e`` change sign, ``|[y_e, z_e]|`` does not.  Any diagonal ``K_p`` is
+unchanged by that turn (``diag(k_x, k_y, k_z)`` commutes with ``diag(1, -1,
+-1)``), so the command does not jump; the integral ``z_int[1:3]`` does not
+change sign and would push the wrong way after the vertical point, so a
+scenario whose curved path passes within 1 deg of the vertical refuses
+``k_i[1] > 0`` or ``k_i[2] > 0``.  A vertical *straight* piece has no azimuth
+anywhere and is refused (:class:`PiecewisePath`); a curved piece only passes
+the vertical.  The steepest point of every piece is in closed form
+(:func:`steepest_point`).
 """
 
 import dataclasses
@@ -77,6 +81,9 @@ STEP_UNIT_TOLERANCE = 1e-6  # the same, checked by the compiled step on every pe
 JOIN_TOLERANCE = 1e-6  # m and rad: consecutive pieces must join within this (position and tangent)
 SMALLEST_RATE = 1e-12  # 1/m: a nonzero curvature or torsion must be at least this (omega^2 must not underflow)
 LARGEST_RADIUS = 1e6  # m, the largest radius of a helix, arc or fillet
+LARGEST_RATE = 1 / 1e-6  # 1/m: the largest curvature and |torsion| of a piece (a radius of 1 um)
+LONGEST_PIECE = 1e11  # m, the longest piece (longer than any helix its fields allow: 1e4 turns of 1.5e6 m)
+VERTICAL_TOLERANCE = 1e-9  # a straight piece whose tangent has a horizontal part <= this is vertical (-)
 BODY_NEWTON_STEPS = 2  # Newton iterations projecting the body origin on the piece (from the particle)
 
 PIECE_LAYOUT = Layout(
@@ -267,25 +274,98 @@ def continuation(row, length=EXTENSION_LENGTH):
     )
 
 
-def nearest_arclength(row, point, samples=4001):
-    """The arclength (m) in ``[0, L]`` of the point of the piece ``row`` nearest to ``point`` (NED, m).
+def steepest_point(row):
+    """``(s, nu_p)``: the arclength (m) and elevation (rad, eq. 8b, positive climbs) of the steepest point of the
+    piece ``row`` (the largest ``|nu_p|``; the earliest of equals), in closed form.
 
-    Dense sampling, then Newton steps on ``T(s) . (point - p_p(s)) = 0``, kept within the piece.
+    By the module docstring the tangent's down component is ``T_z(s) = A + B cos(omega s) + C sin(omega s)``
+    with ``A = T_0z - B``, ``B = (kappa^2 T_0z - kappa tau B_0z) / omega^2``, ``C = kappa N_0z / omega``, so its
+    extremes are at ``omega s = atan2(C, B)`` and that plus ``pi``: the candidates are those within the piece
+    and its two ends (a helix about a vertical axis has ``B = C = 0``, a constant elevation).
     """
+    values = PIECE_LAYOUT.split(np.asarray(row, dtype=float))
+    curvature, torsion = float(values["curvature"][0]), float(values["torsion"][0])
+    length = float(values["length"][0])
+    candidates = [0.0, length]
+    omega = math.hypot(curvature, torsion)
+    if omega > 0:
+        tangent_z, normal_z = float(values["tangent"][2]), float(values["normal"][2])
+        binormal_z = float(np.cross(values["tangent"], values["normal"])[2])
+        cosine = (curvature**2 * tangent_z - curvature * torsion * binormal_z) / omega**2
+        sine = curvature * normal_z / omega
+        if math.hypot(cosine, sine) > 0:
+            phase = math.atan2(sine, cosine)
+            for extreme in (phase, phase + math.pi):
+                s = (extreme % (2 * math.pi)) / omega
+                if s <= length:
+                    candidates.append(s)
+    candidates = np.array(sorted(candidates))
+    tangents, _ = piece_frame(row, candidates)
+    elevation = np.arctan2(-tangents[:, 2], np.hypot(tangents[:, 0], tangents[:, 1]))
+    steepest = int(np.flatnonzero(np.abs(elevation) >= np.max(np.abs(elevation)) - 1e-12)[0])
+    return float(candidates[steepest]), float(elevation[steepest])
+
+
+def turn_length(row):
+    """The arclength of one turn of the piece ``row``, ``2 pi / omega`` (m; ``inf`` for a straight line).
+
+    After it the piece's frame (and a circle's point) repeats; a helix advances ``2 pi tau / omega^2`` along
+    its axis per turn.
+    """
+    values = PIECE_LAYOUT.split(np.asarray(row, dtype=float))
+    omega = math.hypot(float(values["curvature"][0]), float(values["torsion"][0]))
+    return 2 * math.pi / omega if omega > 0 else math.inf
+
+
+def nearest_arclength(row, point, samples=4001, end=None, margin=0.0):
+    """The arclength (m) in ``[0, end]`` (default ``[0, L]``) of the point of the piece ``row`` nearest to
+    ``point`` (NED, m).
+
+    Dense sampling, then Newton steps on ``T(s) . (point - p_p(s)) = 0``, kept within ``[0, end]``.  With
+    ``margin > 0`` (m) the search starts from the earliest sampled local minimum of the distance that is
+    within ``margin`` of the smallest one, not from the smallest.
+    """
+    point = np.asarray(point, dtype=float)
     length = float(PIECE_LAYOUT.split(np.asarray(row, dtype=float))["length"][0])
-    grid = np.linspace(0.0, length, samples)
-    distance = np.linalg.norm(piece_position(row, grid) - np.asarray(point, dtype=float), axis=1)
-    s = float(grid[int(np.argmin(distance))])
+    end = length if end is None else min(float(end), length)
+    grid = np.linspace(0.0, end, samples)
+    distance = np.linalg.norm(piece_position(row, grid) - point, axis=1)
+    index = int(np.argmin(distance))
+    if margin > 0:
+        lower = np.concatenate(([True], distance[1:] <= distance[:-1]))
+        upper = np.concatenate((distance[:-1] <= distance[1:], [True]))
+        near = np.flatnonzero(lower & upper & (distance <= distance[index] + margin))
+        index = int(near[0])
+    s = float(grid[index])
     curvature = float(PIECE_LAYOUT.split(np.asarray(row))["curvature"][0])
     for _ in range(20):
-        offset = np.asarray(point, dtype=float) - piece_position(row, s)[0]
+        offset = point - piece_position(row, s)[0]
         tangent, normal = (v[0] for v in piece_frame(row, s))
         slope = curvature * float(normal @ offset) - 1.0
         update = float(tangent @ offset) / slope
-        s = min(max(s - update, 0.0), length)
-        if abs(update) < 1e-12 * max(1.0, length):
+        s = min(max(s - update, 0.0), end)
+        if abs(update) < 1e-12 * max(1.0, end):
             break
     return s
+
+
+def first_turn_arclength(row, point):
+    """The particle's start on the piece ``row``: the arclength (m) of its point nearest to ``point`` (NED) on
+    its first turn, ``[0, min(L, 2 pi / omega)]`` (:func:`turn_length`).
+
+    The end of the first turn is the start of the second: when the piece turns more than once, the search
+    starts from the earliest local minimum of the distance within the separation of the turn's two ends
+    (``|p_p(2 pi / omega) - p_p(0)|``, a helix's rise per turn, 0 on a circle) of the smallest, so that a
+    point between two turns of a helix, or at the start of a circle of several turns, starts the particle on
+    the first turn and the whole path is flown.
+    """
+    length = float(PIECE_LAYOUT.split(np.asarray(row, dtype=float))["length"][0])
+    turn = turn_length(row)
+    if turn >= length:
+        return nearest_arclength(row, point)
+    ends = piece_position(row, np.array([0.0, turn]))
+    margin = float(np.linalg.norm(ends[1] - ends[0])) + 1e-9 * max(1.0, turn)
+    return nearest_arclength(row, point, end=turn, margin=margin)
 
 
 # --- path kinds -----------------------------------------------------------------------------------------
@@ -362,8 +442,10 @@ class CurvedPath:
         return np.vstack(points), np.concatenate(pieces), np.concatenate(arclengths)
 
     def initial_arclength(self, point):
-        """The particle's start: the arclength on the first piece nearest to ``point`` (the initial VRP, NED)."""
-        return nearest_arclength(self.pieces()[0], point)
+        """The particle's start: the arclength of the point of the first piece's first turn nearest to ``point``
+        (the initial VRP, NED; :func:`first_turn_arclength`), so that a circle or helix of several turns is
+        flown from its start."""
+        return first_turn_arclength(self.pieces()[0], point)
 
     def segment_angles(self, k):
         """``(chi_p, nu_p)`` (rad) at the start of piece ``k`` (eq. 8)."""
@@ -561,8 +643,11 @@ class PiecewisePath(CurvedPath):
     ValueError
         Non-finite entries, a tangent or normal that is not a unit vector, a
         normal not perpendicular to the tangent (to 1e-9), a negative curvature,
-        a curvature or torsion in ``(0, 1e-12)`` 1/m, a length not > 0, or
-        pieces that do not join (position or tangent off by more than 1e-6).
+        a curvature or ``|torsion|`` neither 0 nor in ``[1e-12, 1e6]`` 1/m
+        (:data:`SMALLEST_RATE`, :data:`LARGEST_RATE`), a length outside ``(0,
+        1e11]`` m (:data:`LONGEST_PIECE`), a vertical straight piece (no azimuth,
+        eq. 8a), or pieces that do not join (position or tangent off by more
+        than 1e-6).
     """
 
     rows: np.ndarray
@@ -591,10 +676,19 @@ class PiecewisePath(CurvedPath):
             if curvature < 0:
                 raise ValueError(f"piece {k}: curvature must be >= 0 (1/m), got {curvature}")
             for name, value in (("curvature", curvature), ("torsion", torsion)):
-                if 0 < abs(value) < SMALLEST_RATE:
-                    raise ValueError(f"piece {k}: {name} must be 0 or at least {SMALLEST_RATE} 1/m, got {value}")
-            if not length > 0:
-                raise ValueError(f"piece {k}: length must be > 0 m, got {length}")
+                if 0 < abs(value) < SMALLEST_RATE or abs(value) > LARGEST_RATE:
+                    bound = "|torsion|" if name == "torsion" else name
+                    raise ValueError(
+                        f"piece {k}: {name} must be 0 or {bound} in [{SMALLEST_RATE}, {LARGEST_RATE:.0e}] 1/m, "
+                        f"got {value}"
+                    )
+            if not 0 < length <= LONGEST_PIECE:
+                raise ValueError(f"piece {k}: length must be in (0, {LONGEST_PIECE:.0e}] m, got {length}")
+            if curvature == 0 and math.hypot(tangent[0], tangent[1]) <= VERTICAL_TOLERANCE:
+                raise ValueError(
+                    f"piece {k} is a vertical line: its azimuth chi_p (eq. 8a) is undefined; give it a horizontal "
+                    "extent (a curved piece may pass the vertical)"
+                )
             checked.append(piece_row(values["start"], tangent, normal, curvature, torsion, length))
         for k in range(len(checked) - 1):
             end = float(checked[k][PIECE_LAYOUT.slice("length")][0])
@@ -627,8 +721,8 @@ def vertical_loop(start, heading, radius, approach, exit_length, downward=True):
     ``start`` (NED, m), ``heading`` (rad, the course of the level legs),
     ``radius`` (m) of the loop, ``approach`` and ``exit_length`` (m) of the
     level legs.  ``downward``: the loop first dives (the vehicle pitches nose
-    down through -90 deg, is inverted at the bottom, climbs back through +90
-    deg); else it first climbs.  A whole loop ends where it began, so the
+    down through -90 deg, climbs back through +90 deg); else it first
+    climbs.  A whole loop ends where it began, so the
     exit leg continues the approach line.
     """
     forward = np.array([math.cos(heading), math.sin(heading), 0.0])

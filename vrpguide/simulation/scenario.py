@@ -94,8 +94,10 @@ class Scenario:
     100).  ``law`` is the guidance law (``"vrp"``, ``"alos3d"``, ``"ilos"``);
     ``settings`` holds the VRP law's tunables and those every law shares,
     ``los`` the LOS laws' (:class:`~vrpguide.loop.los_settings.LosSettings`).
-    ``initial_varpi`` (m) places the particle on the first segment;
-    ``None`` puts it at the projection of the initial VRP, so that the
+    ``initial_varpi`` (m) places the particle on the first segment (on a
+    curved path: in ``[0, L]`` of the first piece); ``None`` puts it at the
+    projection of the initial VRP (on a curved path, on the first turn of
+    the first piece), so that the
     along-track error starts at zero.  ``initial_actuators`` (one value per
     vehicle input; default zero) start the rate limiter and, for a vehicle with
     actuator states, the actuators themselves; the LOS laws' propeller ramp
@@ -147,6 +149,8 @@ class Scenario:
             )
         if self.structure == curves.CURVES and self.attitude == kinematics.EULER:
             _check_euler_path(self.path)
+        if self.structure == curves.CURVES:
+            _check_vertical_integral(self.path, self.settings)
         if not isinstance(self.los, LosSettings):
             raise ValueError("los must be a vrpguide.loop.los_settings.LosSettings")
         self.los.check_for(self.vehicle)
@@ -166,7 +170,10 @@ class Scenario:
             validation.regular_pitch(attitude[1], "initial_attitude[1]")
         inputs = self.vehicle.input_layout
         validation.vector(self.initial_actuators, "initial_actuators", inputs.size, inputs.labels)
-        if self.initial_varpi is not None:
+        if self.initial_varpi is not None and self.structure == curves.CURVES:
+            first = float(self.path.segment_lengths[0])  # the particle starts on the first piece
+            validation.scalar(self.initial_varpi, "initial_varpi", 0.0, first, unit="m (the first piece)")
+        elif self.initial_varpi is not None:
             validation.scalar(self.initial_varpi, "initial_varpi", unit="m")
         validation.scalar(self.duration, "duration", low=0.0, low_open=True, unit="s")
         steps = self.duration / self.settings.step
@@ -251,20 +258,40 @@ class Scenario:
 
 
 def _check_euler_path(route):
-    """Raise unless the curved path ``route`` stays within the Euler-angle pitch limit (eq. 2b: singular at 90 deg)."""
+    """Raise unless the curved path ``route`` stays within the Euler-angle pitch limit (eq. 2b: singular at 90 deg).
+
+    The steepest point of each piece is in closed form (:func:`vrpguide.guidance.curves.steepest_point`).
+    """
     limit = closed_loop.EULER_PITCH_LIMIT
     for k, row in enumerate(route.design_pieces()):
-        length = float(row[curves.PIECE_LAYOUT.slice("length")][0])
-        arclengths = np.linspace(0.0, length, max(3, int(length / 0.05) + 1))
-        tangents, _ = curves.piece_frame(row, arclengths)
-        elevation = np.arctan2(-tangents[:, 2], np.hypot(tangents[:, 0], tangents[:, 1]))
-        worst = int(np.argmax(np.abs(elevation)))
-        if abs(elevation[worst]) >= limit:
+        arclength, elevation = curves.steepest_point(row)
+        if abs(elevation) >= limit:
             raise ValueError(
-                f"the path {'dives' if elevation[worst] < 0 else 'climbs'} at {math.degrees(abs(elevation[worst])):.4g}"
-                f" deg (piece {k}, {arclengths[worst]:.4g} m from its start): a vehicle following it pitches beyond "
+                f"the path {'dives' if elevation < 0 else 'climbs'} at {math.degrees(abs(elevation)):.4g}"
+                f" deg (piece {k}, {arclength:.4g} m from its start): a vehicle following it pitches beyond "
                 f"{math.degrees(limit):.4g} deg, where the Euler-angle rates (eq. 2b) are singular; set [simulation] "
                 'attitude = "quaternion" (Scenario(attitude="quaternion"))'
+            )
+
+
+def _check_vertical_integral(route, settings):
+    """Raise if the curved path ``route`` passes the vertical (within 1 deg) with cross- or vertical-track
+    integral action.
+
+    At a vertical tangent ``chi_p`` (eq. 8a) jumps by pi: the path frame turns 180 deg about the tangent,
+    ``y_e`` and ``z_e`` change sign, and ``z_int[1:3]``, which does not, would then push the wrong way.
+    """
+    if settings.k_i[1] == 0 and settings.k_i[2] == 0:
+        return
+    limit = closed_loop.EULER_PITCH_LIMIT
+    for k, row in enumerate(route.design_pieces()):
+        arclength, elevation = curves.steepest_point(row)
+        if abs(elevation) >= limit:
+            raise ValueError(
+                f"[guidance] k_i = {list(settings.k_i)}: the path passes the vertical (piece {k}, "
+                f"{arclength:.4g} m from its start, {math.degrees(abs(elevation)):.4g} deg), where its frame "
+                "turns 180 deg about the tangent (chi_p of eq. 8a jumps by pi) and the cross- and vertical-track "
+                "integrals would push the wrong way; k_i[1] and k_i[2] must be 0 on this path"
             )
 
 
@@ -566,11 +593,14 @@ def from_dict(data, source="<scenario>"):
     model_scales = tuple((key[: -len("_scale")], value) for key, value in model_table.items())
     defaults = Scenario.__dataclass_fields__
     starts = {f"initial_{key}": initial.get(key, defaults[f"initial_{key}"].default) for key in sorted(_INITIAL)}
-    base = _field(
-        source,
-        "[path]",
-        lambda: Scenario(name="check", path=waypoints, settings=tunables, vehicle=vehicle, attitude=attitude, law=law),
-    )
+    # each check under the section of its field: the attitude, then the path, then the law and gains on it
+    straight = mission.WaypointPath([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]], 1.0)
+    check = {"name": "check", "vehicle": vehicle, "attitude": attitude}
+    _field(source, "[simulation]", lambda: Scenario(path=straight, **check))
+    _field(source, "[guidance]", lambda: Scenario(path=straight, settings=tunables, law=law, **check))
+    along_only = dataclasses.replace(tunables, k_i=(tunables.k_i[0], 0.0, 0.0))
+    on_path = _field(source, "[path]", lambda: Scenario(path=waypoints, settings=along_only, **check))
+    base = _field(source, "[guidance]", lambda: on_path.replace(settings=tunables, law=law))
     for key in sorted(_INITIAL):
         _field(source, f"[initial] {key}", lambda: base.replace(**{f"initial_{key}": starts[f"initial_{key}"]}))
     values = {
@@ -630,6 +660,7 @@ def _path(table, source, vehicle):
     given("radius")
     options = {"kind": kind, "finish": finish}
     climb = given("climb_per_radian", "depth_change_per_turn", needed=False)
+    _field(source, "[path]", lambda: _check_helix_fields(table, kind, climb))
     if climb == "climb_per_radian":
         options["climb_per_radian"] = path_table[climb]
     elif climb is not None:
@@ -644,6 +675,29 @@ def _path(table, source, vehicle):
     return _field(
         source, "[path]", lambda: curves.HelixPath(centre=path_table["centre"], radius=path_table["radius"], **options)
     )
+
+
+HELIX_TURNS = 1e4  # the most turns of a helix or arc (curves.HelixPath: sweep <= 2 pi 1e4 rad)
+
+
+def _check_helix_fields(table, kind, climb):
+    """Check the helix fields as written (before conversion: ``turns``, ``depth_change_per_turn`` and the
+    ``_deg`` fields), so that a message names the field of the file; an arc has no climb."""
+    largest = curves.LARGEST_RADIUS
+    ranges = {
+        "turns": (0.0, HELIX_TURNS, ""),
+        "sweep_deg": (0.0, 360.0 * HELIX_TURNS, "deg"),
+        "depth_change_per_turn": (-2 * math.pi * largest, 2 * math.pi * largest, "m"),
+        "start_angle_deg": (-360.0, 360.0, "deg"),
+    }
+    for name, (low, high, unit) in ranges.items():
+        if name in table:
+            validation.scalar(table[name], name, low, high, low_open=name in ("turns", "sweep_deg"), unit=unit)
+    if kind == "arc" and climb is not None and table[climb] != 0:
+        raise ValueError(
+            f'kind = "arc" is a circular arc (no climb): {climb} must be 0, got {table[climb]!r}; for a climb or '
+            'descent write kind = "helix"'
+        )
 
 
 def to_toml(scenario):
