@@ -149,9 +149,25 @@ def driver_source(vehicle, step, law="vrp", prefix=None):
     and the step's header ``<prefix>_closed_loop.h``.
     """
     base = registry.driver_prefix(vehicle, law) if prefix is None else prefix
-    templates = importlib.resources.files("vrpguide.native") / "templates"
-    log = closed_loop.log_layout(vehicle, law)
+    summary = (
+        f"{base}_simulate",
+        f"runs periods of {step.name()} in a loop along a mission of any length, feeding\n"
+        "its legs, logging each period, and stops at the end of the mission, on divergence,\n"
+        "on invalid input, outside the model's domain or at the first non-finite value.",
+    )
+    return driver_files(step, closed_loop.log_layout(vehicle, law), base, "driver", path.LEG_LAYOUT.size, summary)
+
+
+def driver_files(step, log, base, template, leg_size, summary):
+    """``{<base>_driver.c, .h}``: the template ``templates/<template>.c/.h`` around the closed-loop step ``step``.
+
+    ``log``: the step's log layout; ``leg_size``: the size of the leg input the template feeds;
+    ``summary``: ``(symbol, text)`` of the preamble.
+    """
+    if step.nnz_out(0) != step.nnz_in(0) or step.nnz_out(1) != log.size or step.nnz_in(3) != leg_size:
+        raise ValueError(f"{step.name()} does not have the shape the driver needs (x_next like x, the log layout)")
     replacements = {
+        "@PREFIX_UPPER@": base.upper(),
         "@PREFIX@": base,
         "@GUARD@": f"{base.upper()}_DRIVER_H",
         "@STEP@": step.name(),
@@ -165,20 +181,11 @@ def driver_source(vehicle, step, law="vrp", prefix=None):
         "@STATUS@": str(log.offset("status")),
         "@REACHED@": str(log.offset("reached")),
     }
-    if step.nnz_out(0) != step.nnz_in(0) or step.nnz_out(1) != log.size or step.nnz_in(3) != path.LEG_LAYOUT.size:
-        raise ValueError(f"{step.name()} does not have the shape the driver needs (x_next like x, the log layout)")
-    summary = [
-        (
-            f"{base}_simulate",
-            f"runs periods of {step.name()} in a loop along a mission of any length, feeding\n"
-            "its legs, logging each period, and stops at the end of the mission, on divergence,\n"
-            "on invalid input, outside the model's domain or at the first non-finite value.",
-        )
-    ]
-    head = preamble("vrpguide/native/templates/driver.c", summary)
+    templates = importlib.resources.files("vrpguide.native") / "templates"
+    head = preamble(f"vrpguide/native/templates/{template}.c", [summary])
     files = {}
     for suffix in ("c", "h"):
-        text = (templates / f"driver.{suffix}").read_text(encoding="utf-8")
+        text = (templates / f"{template}.{suffix}").read_text(encoding="utf-8")
         for key, value in replacements.items():
             text = text.replace(key, value)
         files[f"{base}_driver.{suffix}"] = head + text

@@ -28,7 +28,6 @@ Exported names: ``vrpguide_<vehicle>[_<law>]_<suffix>_guidance``, ``_autopilot``
 
 import dataclasses
 import functools
-import importlib.resources
 import sys
 import tempfile
 import threading
@@ -168,42 +167,15 @@ def layout_header(variant):
 def curve_driver_source(variant, step):
     """``<prefix>_driver.c/.h``: the time loop along a table of pieces around the step ``step``."""
     base = variant.prefix
+    summary = (
+        f"{base}_simulate_pieces",
+        f"runs periods of {step.name()} in a loop along a curved path given as a table of\n"
+        "pieces, feeding them one by one, logging each period, and stops at the end of the\n"
+        "path, on divergence, on invalid input, outside the model's domain or at the first\n"
+        "non-finite value.",
+    )
     log = closed_loop.log_layout(variant.vehicle, variant.law)
-    if step.nnz_out(0) != step.nnz_in(0) or step.nnz_out(1) != log.size or step.nnz_in(3) != curves.PIECE_LAYOUT.size:
-        raise ValueError(f"{step.name()} does not have the shape the driver needs (x_next like x, the log layout)")
-    replacements = {
-        "@PREFIX_UPPER@": base.upper(),
-        "@PREFIX@": base,
-        "@GUARD@": f"{base.upper()}_DRIVER_H",
-        "@STEP@": step.name(),
-        "@STEP_HEADER@": f"{base}_closed_loop.h",
-        "@NX@": str(step.nnz_in(0)),
-        "@NU@": str(step.nnz_in(1)),
-        "@NLOG@": str(step.nnz_out(1)),
-        "@NP@": str(step.nnz_in(2)),
-        "@NLEG@": str(step.nnz_in(3)),
-        "@NPLANT@": str(step.nnz_in(4)),
-        "@STATUS@": str(log.offset("status")),
-        "@REACHED@": str(log.offset("reached")),
-    }
-    templates = importlib.resources.files("vrpguide.native") / "templates"
-    summary = [
-        (
-            f"{base}_simulate_pieces",
-            f"runs periods of {step.name()} in a loop along a curved path given as a table of\n"
-            "pieces, feeding them one by one, logging each period, and stops at the end of the\n"
-            "path, on divergence, on invalid input, outside the model's domain or at the first\n"
-            "non-finite value.",
-        )
-    ]
-    head = c_source.preamble("vrpguide/native/templates/curve_driver.c", summary)
-    files = {}
-    for suffix in ("c", "h"):
-        text = (templates / f"curve_driver.{suffix}").read_text(encoding="utf-8")
-        for key, value in replacements.items():
-            text = text.replace(key, value)
-        files[f"{base}_driver.{suffix}"] = head + text
-    return files
+    return c_source.driver_files(step, log, base, "curve_driver", curves.PIECE_LAYOUT.size, summary)
 
 
 @functools.cache
