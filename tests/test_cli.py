@@ -47,7 +47,13 @@ def test_simulate_text_output(capsys):
     assert cli.main(["simulate", "paper-ideal", "--duration", "20", "--no-figures"]) == 1
     captured = capsys.readouterr()
     assert "RMS cross-track error y_e" in captured.out and "time limit" in captured.out
-    assert "the run did not complete its mission (incomplete)" in captured.err
+    assert "the run did not complete its mission (incomplete): time limit of 20.0 s reached" in captured.err
+
+
+def test_with_json_the_reason_of_an_incomplete_run_is_on_stderr(capsys):
+    assert cli.main(["simulate", "paper-ideal", "--duration", "20", "--json"]) == 1
+    captured = capsys.readouterr()
+    assert "(incomplete): time limit of 20.0 s reached" in captured.err and captured.out.startswith("{")
 
 
 def test_a_complete_run_exits_0(capsys):
@@ -89,7 +95,7 @@ def test_invalid_scenario_exits_2(tmp_path, capsys):
 
 def test_zero_runs_is_an_error(capsys):
     assert cli.main(["simulate", "paper-ideal", "--runs", "0"]) == 2
-    assert "--runs must be >= 1" in capsys.readouterr().err
+    assert "--runs must be an integer in [1, 100000], got '0'" in capsys.readouterr().err
 
 
 def test_bench_reports_the_figures(capsys):
@@ -154,12 +160,33 @@ def test_version(capsys):
         (["frobnicate"], None, "invalid choice: 'frobnicate'"),
         (["simulate"], "simulate", "the following arguments are required: scenario"),
         (["simulate", "paper-ideal", "--format", "gif"], "simulate", "invalid choice: 'gif'"),
-        (["simulate", "paper-ideal", "--dpi", "0"], "simulate", "--dpi must be > 0, got '0'"),
-        (["simulate", "paper-ideal", "--dpi", "many"], "simulate", "--dpi must be a float > 0, got 'many'"),
+        (
+            ["simulate", "paper-ideal", "--dpi", "0"],
+            "simulate",
+            "--dpi must be a number in [10.0, 1200.0] dots per inch",
+        ),
+        (["simulate", "paper-ideal", "--dpi", "5000"], "simulate", "--dpi must be a number in [10.0, 1200.0]"),
+        (["simulate", "paper-ideal", "--dpi", "1e9"], "simulate", "--dpi must be a number in [10.0, 1200.0]"),
+        (
+            ["simulate", "paper-ideal", "--seed", "-1"],
+            "simulate",
+            "--seed must be an integer in [0, 9223372036854775807]",
+        ),
+        (["simulate", "paper-ideal", "--seed", "9223372036854775808"], "simulate", "--seed must be an integer in [0, "),
+        (["simulate", "paper-ideal", "--runs", "100000000"], "simulate", "--runs must be an integer in [1, 100000]"),
+        (
+            ["simulate", "paper-ideal", "--dpi", "many"],
+            "simulate",
+            "--dpi must be a number in [10.0, 1200.0] dots per inch, got 'many'",
+        ),
         (["simulate", "paper-ideal", "--duration", "-5"], "simulate", "--duration must be > 0, got '-5'"),
-        (["simulate", "paper-ideal", "--seed", "x"], "simulate", "invalid int value: 'x'"),
+        (
+            ["simulate", "paper-ideal", "--seed", "x"],
+            "simulate",
+            "--seed must be an integer in [0, 9223372036854775807], got 'x'",
+        ),
         (["simulate", "paper-ideal", "--backend", "gpu"], "simulate", "invalid choice: 'gpu'"),
-        (["simulate", "paper-ideal", "--runs", "0"], "simulate", "--runs must be >= 1, got 0"),
+        (["simulate", "paper-ideal", "--runs", "0"], "simulate", "--runs must be an integer in [1, 100000], got '0'"),
         (["simulate", "paper"], "simulate", "'paper' is neither a built-in scenario"),
         (["simulate", "absent.toml"], "simulate", "absent.toml: no such file"),
         (["export"], "export", "the following arguments are required: RUN_DIR, --format"),
@@ -169,6 +196,9 @@ def test_version(capsys):
         (["manoeuvre", "step", "--rpm", "-3"], "manoeuvre", "--rpm must be > 0, got '-3'"),
         (["manoeuvre", "step", "--rpm", "900", "--speed", "1"], "manoeuvre", "give --rpm or --speed, not both"),
         (["manoeuvre", "turning-circle", "--rudder-deg", "0"], "manoeuvre", "--rudder-deg must be nonzero"),
+        (["manoeuvre", "zigzag", "--input", "stern_plane"], "manoeuvre", "--input applies to step only, not to zigzag"),
+        (["manoeuvre", "turning-circle", "--heading-deg", "10"], "manoeuvre", "--heading-deg applies to zigzag only"),
+        (["manoeuvre", "zigzag", "--duration", "10"], "manoeuvre", "--duration applies to step only"),
         (["manoeuvre", "turning-circle", "--rudder-deg", "35"], "manoeuvre", "--rudder-deg must be a finite number in"),
         (["manoeuvre", "zigzag", "--heading-deg", "100"], "manoeuvre", "--heading-deg must be a finite number in"),
         (["manoeuvre", "step", "--amplitude-deg", "0"], "manoeuvre", "--amplitude-deg must be nonzero"),
@@ -405,3 +435,11 @@ def test_backend_compiled_on_a_variant_checks_the_variant_not_the_committed_libr
             cli._require_compiled(case, backend, fused)
     expected = variants.Variant(case.vehicle, case.law, case.attitude, case.structure)
     assert asked == [expected, expected]
+
+
+def test_files_written_atomically_have_the_permissions_of_any_other_file(tmp_path):
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    atomic = tmp_path / "atomic.json"
+    cli._write_atomically(atomic, "{}")
+    assert atomic.read_text() == "{}" and atomic.stat().st_mode == plain.stat().st_mode

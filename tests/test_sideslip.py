@@ -274,3 +274,11 @@ def test_the_study_flies_each_scenario_with_and_without_noise_by_both_laws():
     lines = text.splitlines()
     assert len(lines) == 2 + len(sideslip_study.METRICS) + len(sideslip_study.LYAPUNOV_METRICS)
     assert all(line.count("[") == 2 for line in lines[2:])  # a mean [interval] per law
+
+
+def test_the_study_adds_no_noise_free_twin_to_a_scenario_without_noise():
+    from vrpguide.simulation import sideslip_study
+
+    assert scenario.builtin("mss-remus100").noise.position_std == 0.0  # MSS's run: no measurement noise
+    rows = sideslip_study.run(1, scenarios=("mss-remus100",), threads=2)
+    assert sorted({row["scenario"] for row in rows}) == ["mss-remus100"]

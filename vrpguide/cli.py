@@ -43,6 +43,27 @@ def _positive(kind, name):
     return parse
 
 
+def _within(kind, name, low, high, unit=""):
+    """An argparse type: a ``kind`` number in ``[low, high]``; the message names the option and the range."""
+
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            value = None
+        if value is None or not low <= value <= high:
+            what = "an integer" if kind is int else "a number"
+            raise argparse.ArgumentTypeError(f"{name} must be {what} in [{low}, {high}]{unit}, got {text!r}")
+        return value
+
+    return parse
+
+
+MAX_BATCH_RUNS = 100_000  # runs of one batch: their metrics stay in memory (vrpguide sweep streams to Parquet)
+MAX_SEED = 2**63 - 1  # seeds are stored as 64-bit integers (trajectory.nc, runs.parquet)
+MAX_DPI = 1200.0  # a 6.4 x 4.8 inch figure at 1200 dpi is 44 megapixels
+
+
 def output_folder(value, option="--out"):
     """The folder ``value`` for results, checked (not created): it is a folder or can be made one, and writable.
 
@@ -97,6 +118,9 @@ def _write_atomically(path, text):
     handle, partial = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
     with os.fdopen(handle, "w", encoding="utf-8") as stream:
         stream.write(text)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(partial, 0o666 & ~umask)  # the permissions of any other file written here (mkstemp makes it 0600)
     os.replace(partial, path)
 
 
@@ -195,8 +219,9 @@ def _print_metrics(values):
 
 
 def _simulate(args):
-    if args.runs < 1:
-        raise ValueError(f"--runs must be >= 1, got {args.runs}")
+    if args.seed + args.runs - 1 > MAX_SEED:
+        raise ValueError(f"--seed + --runs - 1 must be at most {MAX_SEED} (the last run's seed), got "
+                         f"{args.seed} + {args.runs} - 1")  # fmt: skip
     from vrpguide.simulation import scenario
 
     case = scenario.resolve(args.scenario)
@@ -239,7 +264,8 @@ def _simulate(args):
             figures = "" if args.no_figures else f" and {args.format.upper()} figures"
             print(f"wrote trajectory.nc, scenario.toml, metrics.json{figures} to {out}")
     if traj.status != "complete":
-        print(f"vrpguide simulate: the run did not complete its mission ({traj.status})", file=sys.stderr)
+        print(f"vrpguide simulate: the run did not complete its mission ({traj.status}): {traj.status_detail}",
+              file=sys.stderr)  # fmt: skip
     return 0 if traj.status == "complete" else 1
 
 
@@ -320,6 +346,12 @@ def _manoeuvre(args):
 
     if args.rpm is not None and args.speed is not None:
         raise ValueError("give --rpm or --speed, not both")
+    for option, kinds in MANOEUVRE_ONLY.items():
+        if getattr(args, option.removeprefix("--").replace("-", "_")) is not None and args.kind not in kinds:
+            raise ValueError(f"{option} applies to {' and '.join(kinds)} only, not to {args.kind}")
+    if args.kind == "step":
+        args.input = "rudder" if args.input is None else args.input
+        args.amplitude_deg = 5.0 if args.amplitude_deg is None else args.amplitude_deg
     out = output_folder(args.out) if args.out else None
     try:
         return _run_manoeuvre(manoeuvres, vehicles, args, out)
@@ -330,6 +362,14 @@ def _manoeuvre(args):
                 message = option + message[len(argument) :]
         raise ValueError(message) from None
 
+
+MANOEUVRE_ONLY = {  # the options that apply to some manoeuvres only
+    "--rudder-deg": ("turning-circle", "zigzag"),
+    "--heading-deg": ("zigzag",),
+    "--input": ("step",),
+    "--amplitude-deg": ("step",),
+    "--duration": ("step",),
+}
 
 MANOEUVRE_OPTIONS = {
     "rudder_deg": "--rudder-deg",
@@ -516,8 +556,18 @@ def build_parser():
     run.add_argument("scenario", help=f"a built-in ({', '.join(scenario.builtin_names())}) or a .toml file")
     run.add_argument("--out", help="folder for trajectory.nc, scenario.toml, metrics.json and the figures")
     run.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
-    run.add_argument("--seed", type=int, default=0, help="seed of the noise and current (run i of a batch: seed + i)")
-    run.add_argument("--runs", type=int, default=1, help="number of runs (a batch on every core)")
+    run.add_argument(
+        "--seed",
+        type=_within(int, "--seed", 0, MAX_SEED),
+        default=0,
+        help="seed of the noise and current (run i of a batch: seed + i)",
+    )
+    run.add_argument(
+        "--runs",
+        type=_within(int, "--runs", 1, MAX_BATCH_RUNS),
+        default=1,
+        help=f"number of runs (a batch on every core; at most {MAX_BATCH_RUNS}, more with vrpguide sweep)",
+    )
     run.add_argument(
         "--duration", type=_positive(float, "--duration"), help="time limit (s), overriding the scenario's"
     )
@@ -576,8 +626,8 @@ def build_parser():
         "--rudder-deg", type=float, help="rudder angle (deg): turning circle default the limit, zig-zag default 10"
     )
     manoeuvre.add_argument("--heading-deg", type=float, help="zig-zag heading change that reverses the rudder (deg)")
-    manoeuvre.add_argument("--input", choices=("rudder", "stern_plane"), default="rudder", help="step: the fin")
-    manoeuvre.add_argument("--amplitude-deg", type=float, default=5.0, help="step: its size (deg, default 5)")
+    manoeuvre.add_argument("--input", choices=("rudder", "stern_plane"), help="step: the fin (default rudder)")
+    manoeuvre.add_argument("--amplitude-deg", type=float, help="step: its size (deg, default 5)")
     manoeuvre.add_argument(
         "--duration",
         type=_positive(float, "--duration"),
@@ -610,7 +660,10 @@ def build_parser():
 def _figure_options(command):
     command.add_argument("--format", choices=FIGURE_FORMATS, default="png", help="figure file format (default png)")
     command.add_argument(
-        "--dpi", type=_positive(float, "--dpi"), default=200.0, help="resolution of PNG figures (default 200)"
+        "--dpi",
+        type=_within(float, "--dpi", 10.0, MAX_DPI, " dots per inch"),
+        default=200.0,
+        help=f"resolution of PNG figures (default 200, at most {MAX_DPI:.0f})",
     )
 
 

@@ -100,6 +100,9 @@ class _Abandoned(Exception):
     """A run left between two chunks because its batch was stopped."""
 
 
+AHEAD = 4  # runs submitted per thread ahead of the running ones
+
+
 class _StoppableRunner:
     """An engine whose every chunk first checks the batch's stop event (so a run is abandoned between chunks)."""
 
@@ -188,10 +191,21 @@ def simulate_batch(
         )
     start = time.perf_counter()
     interrupted = None
+    futures = {}  # seed -> future: submitted a few runs ahead of the threads, so a stop is never behind a queue
+    queue = iter(seeds)
+
+    def top_up(pending):
+        while len(pending) < AHEAD * threads and not stop.is_set():
+            run_seed = next(queue, None)
+            if run_seed is None:
+                return
+            futures[run_seed] = future = pool.submit(one, run_seed)
+            pending.add(future)
+
     with concurrent.futures.ThreadPoolExecutor(max_workers=threads) as pool:
-        futures = [pool.submit(one, s) for s in seeds]
+        pending = set()
         try:
-            pending = set(futures)
+            top_up(pending)
             while pending and not stop.is_set():
                 done, pending = concurrent.futures.wait(pending, timeout=0.1, return_when="FIRST_COMPLETED")
                 for future in done:
@@ -199,24 +213,29 @@ def simulate_batch(
                         stop.set()  # a failed run: stop the others, then raise its error below
                     elif bar is not None:
                         bar.update(1)
+                top_up(pending)
             if stop.is_set():
                 interrupted = "stop requested"
         except KeyboardInterrupt:
             stop.set()
             interrupted = "KeyboardInterrupt"
         finally:
-            for future in futures:
+            for future in futures.values():
                 future.cancel()  # the queued runs; the running ones end at their next chunk
-            concurrent.futures.wait(futures)
+            concurrent.futures.wait(list(futures.values()))
             if bar is not None:
                 bar.close()
     wall = time.perf_counter() - start
     finished, unfinished = [], []
-    for run_seed, future in zip(seeds, futures):
-        error = None if future.cancelled() else future.exception()
+    for run_seed in seeds:
+        future = futures.get(run_seed)
+        if future is None or future.cancelled():  # never submitted, or cancelled before it started
+            unfinished.append((run_seed, future))
+            continue
+        error = future.exception()
         if error is not None and not isinstance(error, _Abandoned):
             raise error
-        (unfinished if future.cancelled() or error is not None else finished).append((run_seed, future))
+        (unfinished if error is not None else finished).append((run_seed, future))
     result = BatchResult(
         scenario=scenario.name,
         seeds=tuple(s for s, _ in finished),

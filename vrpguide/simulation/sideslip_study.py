@@ -10,7 +10,7 @@ mismatch ``V_dot(nu) - V_dot(nu_c)``
 vertical-track RMS at the VRP and at the body origin over the window from
 ``max(the scenario's [metrics] start, 60 s)``, overall and away from the
 switches (:func:`vrpguide.simulation.head_to_head.run_metrics`).  Each
-scenario is also flown without measurement noise (``"<name>, no noise"``),
+scenario with measurement noise is also flown without it (``"<name>, no noise"``),
 for the Lyapunov metrics only: with the noise, ``V`` is tiny on the settled
 stretches and the sign of ``V_dot`` there is the noise's.  The table gives the
 mean over the seeds with a 95 % percentile-bootstrap interval.
@@ -62,7 +62,12 @@ def run(runs, scenarios=SCENARIOS, threads=None, backend="auto"):
         row.update(metrics.lyapunov_metrics(traj))
         return row
 
-    names = [variant for name in scenarios for variant in (name, name + NO_NOISE)]
+    def noisy(name):
+        noise = scenario.builtin(name).noise
+        return noise.position_std > 0.0 or noise.attitude_std > 0.0
+
+    # A scenario without measurement noise (mss-remus100, as MSS runs it) has no noise-free twin to add.
+    names = [variant for name in scenarios for variant in ((name, name + NO_NOISE) if noisy(name) else (name,))]
     tasks = [(name, law, seed) for name in names for law in LAWS for seed in range(runs)]
     with concurrent.futures.ThreadPoolExecutor(max_workers=int(threads or os.cpu_count() or 1)) as pool:
         return list(pool.map(one, tasks))
