@@ -443,3 +443,22 @@ def test_files_written_atomically_have_the_permissions_of_any_other_file(tmp_pat
     atomic = tmp_path / "atomic.json"
     cli._write_atomically(atomic, "{}")
     assert atomic.read_text() == "{}" and atomic.stat().st_mode == plain.stat().st_mode
+
+
+def test_a_defect_exits_3_with_its_traceback_apart_from_use_errors(monkeypatch, capsys):
+    def broken(case, *args, **kwargs):
+        raise KeyError("a defect")
+
+    monkeypatch.setattr("vrpguide.simulation.simulate.simulate", broken)
+    assert cli.main(["simulate", "paper-ideal", "--duration", "1"]) == cli.INTERNAL_ERROR == 3
+    err = capsys.readouterr().err
+    assert "internal error" in err and "Traceback" in err and "KeyError: 'a defect'" in err
+
+
+def test_a_closed_pipe_ends_quietly(tmp_path):
+    import subprocess
+    import sys
+
+    command = f"{sys.executable} -m vrpguide verify --json | head -c 10 > /dev/null; echo ${{PIPESTATUS[0]}}"
+    result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, timeout=300)
+    assert result.stdout.strip() in ("0", str(cli.BROKEN_PIPE)) and "Broken pipe" not in result.stderr

@@ -17,8 +17,13 @@ import signal
 import sys
 import tempfile
 import threading
+import traceback
 
 INTERRUPTED = 130  # the exit status after SIGINT or SIGTERM (128 + SIGINT, as shells report Ctrl-C)
+INTERNAL_ERROR = (
+    3  # the exit status of a defect (an unexpected exception), apart from 1 (mission not complete), 2 (use)
+)
+BROKEN_PIPE = 141  # 128 + SIGPIPE: the output's reader went away
 FIGURE_FORMATS = ("png", "pdf", "svg")
 MANOEUVRES = ("turning-circle", "zigzag", "step")
 
@@ -676,6 +681,9 @@ def main(argv=None):
         return stop.code if isinstance(stop.code, int) else 2
     try:
         return args.run(args)
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): no message, the status of a SIGPIPE
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error when Python flushes
+        return BROKEN_PIPE
     except (ValueError, RuntimeError, OSError) as error:
         message = " ".join(str(error).split()) or type(error).__name__
         print(f"vrpguide {args.command}: error: {message}", file=sys.stderr)
@@ -683,6 +691,10 @@ def main(argv=None):
     except KeyboardInterrupt:
         print(f"vrpguide {args.command}: interrupted", file=sys.stderr)
         return INTERRUPTED
+    except Exception:  # a defect, not a use error: say so, with the traceback, and a status of its own
+        print(f"vrpguide {args.command}: internal error (please report it with the traceback below)", file=sys.stderr)
+        traceback.print_exc()
+        return INTERNAL_ERROR
 
 
 if __name__ == "__main__":
