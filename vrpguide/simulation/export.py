@@ -13,9 +13,13 @@ units are those of the netCDF file.
   ``nu = [u v w p q r]``, ``eta = [x y z phi theta psi]``, ``ui`` (applied
   inputs, as passed to the MSS model function), ``U``, ``Vc``, ``betaVc``,
   ``wc``, and further the VRP, the particle, the track errors ``x_e``,
-  ``y_e``, ``z_e`` and the guidance signals; ``labels`` and ``units`` structs
-  name the columns; the scenario's TOML text is a string field.  Angles stay in
-  radians (as in MSS); ``segment`` counts from 0.
+  ``y_e``, ``z_e``, the guidance signals, and the autopilot's state
+  ``controller`` and log ``autopilot_log`` (every law; their columns as the
+  law's layouts name them).  The VRP law's ``z_int``, ``nu_c``, ``tau_c`` and
+  ``lyapunov`` are written when the run has them (not for the LOS laws, see
+  :mod:`vrpguide.simulation.trajectory`).  ``labels`` and ``units`` structs
+  name the columns; the scenario's TOML text and the ``law`` are string
+  fields.  Angles stay in radians (as in MSS); ``segment`` counts from 0.
 """
 
 import numpy as np
@@ -74,8 +78,34 @@ def _cell(labels):
     return cell
 
 
+# Arrays of the record the .mat struct carries by their MSS-style name when the run has them: the VRP law's
+# integral, velocity and force commands and Lyapunov terms (absent for the LOS laws), the leg flags and the
+# body origin's track errors.  {file variable: struct field}
+OPTIONAL_MATRICES = {
+    "integral": "z_int",
+    "velocity_command": "nu_c",
+    "force_command": "tau_c",
+    "lyapunov": "lyapunov",
+    "body_errors": "body_errors",
+    "reached": "reached",
+    "controller": "controller",
+    "autopilot_log": "autopilot_log",
+}
+
+
+def _labels_of(variable):
+    """The labels of the components of ``variable`` (its last dimension's coordinate)."""
+    return [str(v) for v in variable.coords[variable.dims[-1]].values]
+
+
 def mat_struct(data):
-    """The ``trajectory`` struct of :func:`write_mat` as a dict of arrays (see the module docstring)."""
+    """The ``trajectory`` struct of :func:`write_mat` as a dict of arrays (see the module docstring).
+
+    The fields only some runs have (``z_int``, ``nu_c``, ``tau_c`` and
+    ``lyapunov`` of the VRP law; ``controller`` and ``autopilot_log``, the
+    autopilot's state and log of every law, named by ``labels``) are written
+    when the file has them.
+    """
     labels = [str(v) for v in data["state_component"].values]
     names = trajectory_file.state_variable_names(labels)
     state = np.column_stack([_matrix(data, name) for name in names]) if names else np.zeros((data.sizes["time"], 0))
@@ -100,14 +130,10 @@ def mat_struct(data):
         "z_e": _column(errors[:, 2]),
         "track_errors": errors,
         "measured_track_errors": _matrix(data, "measured_errors"),
-        "z_int": _matrix(data, "integral"),
         "varpi": _column(data["varpi"].values),
         "segment": _column(data["segment"].values),
         "chi_p": _column(data["path_angles"].values[:, 0]),
         "nu_p": _column(data["path_angles"].values[:, 1]),
-        "nu_c": _matrix(data, "velocity_command"),
-        "tau_c": _matrix(data, "force_command"),
-        "lyapunov": _matrix(data, "lyapunov"),
         "final_state": _matrix(data, "final_state").reshape(1, -1),
     }
     inputs = [str(v) for v in data["input"].values]
@@ -119,10 +145,6 @@ def mat_struct(data):
         "vrp": _cell(["north", "east", "down"]),
         "particle": _cell(["north", "east", "down"]),
         "track_errors": _cell(["x_e", "y_e", "z_e"]),
-        "z_int": _cell(["x_e", "y_e", "z_e"]),
-        "nu_c": _cell(trajectory_file.DOF_LABELS),
-        "tau_c": _cell(data["actuated_force"].values),
-        "lyapunov": _cell(data["lyapunov_term"].values),
     }
     state_units = _units_of(data["final_state"])
     input_units = _units_of(data["applied"])
@@ -139,15 +161,23 @@ def mat_struct(data):
         "vrp": "m",
         "particle": "m",
         "track_errors": "m",
-        "z_int": "m s",
         "varpi": "m",
         "chi_p": "rad",
         "nu_p": "rad",
-        "nu_c": _cell(trajectory_file.DOF_UNITS),
-        "tau_c": _cell(_units_of(data["force_command"])),
-        "lyapunov": _cell(_units_of(data["lyapunov"])),
     }
-    for key in ("scenario", "vehicle", "status", "status_detail", "scenario_toml", "scenario_sha256"):
+    for name, field in OPTIONAL_MATRICES.items():
+        if name not in data.data_vars:  # a law without it (the LOS laws have no z_int, nu_c, tau_c, V)
+            continue
+        variable = data[name]
+        values = np.asarray(variable.values, dtype=float)
+        struct[field] = values.reshape(-1, 1) if values.ndim == 1 else values
+        units = _units_of(variable)
+        if variable.ndim == 1:
+            struct["units"][field] = units[0]
+            continue
+        struct["labels"][field] = _cell(_labels_of(variable))
+        struct["units"][field] = units[0] if len(set(units)) == 1 else _cell(units)
+    for key in ("scenario", "vehicle", "status", "status_detail", "scenario_toml", "scenario_sha256", "law"):
         struct[key] = str(data.attrs.get(key, ""))
     struct["vrpguide_version"] = str(data.attrs["vrpguide_version"])
     struct["seed"] = float(data.attrs["seed"])

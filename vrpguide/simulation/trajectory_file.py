@@ -10,7 +10,14 @@ vehicle's input labels), ``path_angle`` (``chi_p, nu_p``), ``current_component``
 Every variable has a ``long_name`` naming its frame and source, and ``units``
 where its entries share a unit; a variable whose entries differ in unit
 (e.g. the actuators in rad and rpm) has ``component_units`` instead, e.g.
-``"delta_r: rad, delta_s: rad, n: rpm"``.  The vehicle state is split into one
+``"delta_r: rad, delta_s: rad, n: rpm"`` (CF has no per-column ``units``; a
+reader takes column ``k``'s unit from this text, as
+:func:`vrpguide.simulation.export.columns` does; a dimensionless entry is
+``1``).  The autopilot's state ``controller`` and log ``autopilot_log``
+(over ``controller_component`` and ``autopilot_log_component``, labelled by
+the record's ``controller_labels`` and ``autopilot_labels``) take their units
+from the law's layouts (:func:`column_units`), e.g. ``"varpi: m, z_int_x: m
+s, ..."`` for the VRP law.  The vehicle state is split into one
 variable per entry: ``u v w p q r`` (BODY), ``x y z`` (NED position of the body
 origin), ``phi theta psi`` (ZYX Euler angles), and ``actuator_<label>`` for the
 actuator states of a vehicle that has them.  Booleans (``saturated``) are
@@ -76,7 +83,51 @@ EXTRA_ARRAYS = {  # name: (long name, unit, component labels or None)
                 None),
     "body_errors": ("true body origin relative to the leg: arclength, cross-track, vertical-track", "m",
                     ("arclength", "cross_track", "vertical_track")),
+    "controller": ("the autopilot's discrete state (the law's controller layout)", "1", None),
+    "autopilot_log": ("the autopilot's log row (the law's autopilot log layout)", "1", None),
 }  # fmt: skip
+
+
+def _layout_unit(unit, label):
+    """A layout's unit as the file writes it: ``"1"`` for a dimensionless entry, a force's own unit for ``N or N m``."""
+    if unit in ("-", ""):
+        return "1"
+    if unit == "N or N m" and label in FORCE_NAMES:
+        return FORCE_UNITS[FORCE_NAMES.index(label)]
+    return unit
+
+
+def column_units(traj, vehicle=None):
+    """``{"controller": units, "autopilot_log": units}``: one unit per column, from the law's layouts.
+
+    The layouts are :func:`vrpguide.loop.closed_loop.controller_layout` and
+    :func:`~vrpguide.loop.closed_loop.autopilot_log_layout` of ``vehicle``
+    (default: the vehicle named by the record) and the record's ``law``; a
+    column whose label the layout does not name (a record of another version)
+    gets ``"1"``.
+    """
+    from vrpguide import vehicles
+    from vrpguide.loop import closed_loop
+
+    if vehicle is None and traj.vehicle in vehicles.names():
+        vehicle = vehicles.get(traj.vehicle)
+    if vehicle is None or traj.law not in closed_loop.LAWS:
+        layouts = {}
+    else:
+        layouts = {
+            "controller": closed_loop.controller_layout(vehicle, traj.law),
+            "autopilot_log": closed_loop.autopilot_log_layout(vehicle, traj.law),
+        }
+    result = {}
+    for name, labels in (("controller", traj.controller_labels), ("autopilot_log", traj.autopilot_labels)):
+        layout = layouts.get(name)
+        if layout is not None and tuple(labels) == layout.labels:
+            units = layout.units
+        else:
+            known = dict(zip(layout.labels, layout.units)) if layout is not None else {}
+            units = tuple(known.get(label, "-") for label in labels)
+        result[name] = tuple(_layout_unit(unit, label) for unit, label in zip(units, labels))
+    return result
 
 
 def state_variable_names(state_labels):
@@ -198,6 +249,7 @@ def dataset(traj, scenario=None, input_units=None):
         CURRENT_LABELS, CURRENT_UNITS,
     )  # fmt: skip
     coordinates = {}
+    per_column = column_units(traj, scenario.vehicle if scenario is not None else None)
     for field in dataclasses.fields(traj):
         value = getattr(traj, field.name)
         if field.name in WRITTEN_ARRAYS or not isinstance(value, np.ndarray):
@@ -209,6 +261,9 @@ def dataset(traj, scenario=None, input_units=None):
             if value.shape[1]:
                 coordinates[dims[1]] = (dims[1], list(labels))
         stored = value.astype(np.int8) if value.dtype == bool else value
+        if field.name in per_column:  # one unit per column, from the law's layout
+            add(field.name, dims, stored, meaning, labels, per_column[field.name], vrpguide_dtype=str(value.dtype))
+            continue
         add(field.name, dims, stored, meaning, units=unit, vrpguide_dtype=str(value.dtype))
     coordinates |= {
         "time": ("time", traj.time, {"long_name": "time from the start of the run", "units": "s"}),
