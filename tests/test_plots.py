@@ -1,6 +1,7 @@
 """Figures: derived angles against closed forms and CasADi, thinning, files in every format, labelled axes, ranges."""
 
 import math
+import re
 
 import casadi as ca
 import numpy as np
@@ -226,3 +227,99 @@ def test_a_course_is_drawn_on_the_branch_of_the_yaw():
     np.testing.assert_allclose(drawn, [-10.0, 12.0, 190.0, 181.0, 0.0, -715.0])
     assert np.all(np.abs(drawn - yaw) <= 180.0)
     np.testing.assert_allclose((drawn - course) % 360.0, 0.0, atol=1e-12)
+
+
+# --- a decimated record, empty records, titles and labels ---------------------------------------
+def _panel_titles(figure):
+    return [ax.get_title(loc="left") for ax in figure.axes]
+
+
+def _legend_texts(figure):
+    return [text.get_text() for text in figure.axes[0].get_legend().get_texts()]
+
+
+@pytest.mark.parametrize("every", [7, 20])
+def test_a_decimated_record_quotes_the_metrics_of_every_period(runs, every):
+    """Saturation share and fin-rate RMS in the titles are those over every period (computed here from the full
+    record), the kept rows' rates are said to be between kept rows, and a 2 s mean is drawn only over >= 3 rows."""
+    case, traj = runs["npsauv-survey"]
+    kept = traj.decimated(every)
+    h = traj.step
+    rates = plots.actuator_rates(kept, case.vehicle)
+    for k, title in enumerate(_panel_titles(rates)):
+        assert f"between kept rows (every {every} periods)" in title and "per period," not in title, title
+        if traj.input_labels[k] in ("delta_r", "delta_s"):  # the fins: the metrics count their rate every period
+            rms = math.degrees(float(np.sqrt(np.mean((np.diff(traj.applied[:, k]) / h) ** 2))))
+            assert f", {rms:.3g} deg/s per period (metrics)" in title, title
+    actuators = plots.actuators(kept, case.vehicle)
+    for k, title in enumerate(_panel_titles(actuators)):
+        share = 100.0 * np.count_nonzero(traj.saturated[:, k]) / traj.steps
+        assert f"saturated {share:.1f} % of the time" in title, title
+    spacing = every * h
+    for figure in (rates, actuators):
+        labels = _legend_texts(figure)
+        assert labels[0] in (f"kept rows (every {every} periods)", f"between kept rows (every {every} periods)")
+        assert ("2 s mean of the kept rows" in labels) == (round(2.0 / spacing) >= 3), labels
+
+
+def test_the_saturation_share_differs_between_kept_rows_and_every_period(runs):
+    """The case the test above relies on: 20th rows alone give another rudder share than every period."""
+    _, traj = runs["npsauv-survey"]
+    assert f"{100 * traj.saturated[::20, 0].mean():.1f}" != f"{100 * traj.saturated[:, 0].mean():.1f}"
+
+
+def test_the_rate_titles_name_the_unit_of_the_mean(runs):
+    case, traj = runs["paper-current"]
+    for title, unit in zip(_panel_titles(plots.actuator_rates(traj, case.vehicle)), ("deg/s", "deg/s", "rpm/s")):
+        assert re.search(rf"RMS \S+ {unit} per period, \S+ {unit} of the 2 s mean$", title), title
+
+
+def test_fewer_than_two_rows_write_no_figures(tmp_path, runs, capsys):
+    case, traj = runs["paper-current"]
+    record = traj.decimated(100000)  # more than the run's steps: only the row of t = 0 is kept
+    assert record.steps == 1
+    assert plots.write_figures(record, case.path.waypoints, tmp_path, case.vehicle, dpi=40) == []
+    assert list(tmp_path.iterdir()) == []
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "no figures written" in lines[0] and "1 row(s)" in lines[0], lines
+
+
+@pytest.mark.parametrize("name", ["paper-current", "npsauv-survey"])
+def test_the_actuator_titles_agree_with_what_is_drawn(runs, name):
+    """The NPS AUV's inputs are commands to its actuator dynamics: figure and panels both say command."""
+    case, traj = runs[name]
+    commanded = case.vehicle.actuator_states
+    for figure in (plots.actuators(traj, case.vehicle), plots.actuator_rates(traj, case.vehicle)):
+        assert [("command" in title) for title in _panel_titles(figure)] == [commanded] * case.vehicle.input_size
+        assert ("command" in figure.get_suptitle()) == commanded, figure.get_suptitle()
+        assert "(applied)" not in figure.get_suptitle() or not commanded, figure.get_suptitle()
+
+
+def test_coincident_waypoints_get_separate_labels():
+    offsets = plots.label_offsets([0.0, 60.0, 60.0, 140.0], [10.0, 10.0, 10.0, 10.0], 150.0, 80.0)
+    assert offsets[0] == offsets[1] == offsets[3] == (4, 4)
+    assert abs(offsets[2][1] - offsets[1][1]) >= 10  # a 7 pt number's height apart
+
+
+@pytest.fixture(scope="module")
+def loop():
+    case = scenario.builtin("vertical-loop").replace(duration=30.0)
+    return case, simulate.simulate(case, seed=1)
+
+
+def test_the_loop_positions_titles_fit_and_its_labels_do_not_overlap(loop):
+    case, traj = loop
+    figure = plots.positions(traj, case.path.waypoints, case.path)
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    width = figure.bbox.width
+    for ax in figure.axes:
+        if not ax.get_visible():
+            continue
+        box = ax.title.get_window_extent(renderer)
+        assert box.x0 >= 0 and box.x1 <= width, ax.get_title()
+        numbers = [t for t in ax.texts if t.get_text().isdigit()]
+        boxes = [t.get_window_extent(renderer) for t in numbers]
+        for i in range(len(boxes)):
+            for j in range(i):
+                assert not boxes[i].overlaps(boxes[j]), (ax.get_title(), numbers[i].get_text(), numbers[j].get_text())

@@ -22,6 +22,17 @@
   (``vehicle.input_layout``): applied values with their limits where they fall
   in the plotted range, and their rates, each with a 2 s moving mean over the
   per-period values (measurement noise makes the per-period commands chatter).
+  For a vehicle with actuator dynamics (the NPS AUV) the inputs are the
+  commands the actuators follow.
+
+A record that kept only every ``K``-th row (``traj.keep_every > 1``) is drawn
+from the kept rows, and said so: its rates are differences between kept rows
+(every ``K`` periods), its moving means average the kept rows in the window
+(drawn when at least :data:`MIN_MEAN_ROWS` fall in it), and the numbers in the
+titles that the metrics count over every period (saturation time, fin-rate
+RMS) are those the record carries (``traj.every_period_metrics``, see
+:func:`vrpguide.simulation.metrics.metrics`).  :func:`write_figures` writes no
+figure of a record with fewer than two rows (one line on stderr says so).
 
 Derived quantities (from the true state; NED, BODY as the vehicle layout):
 the velocity over ground ``v_N = R(eta) nu[0:3]`` with ``R = Rz(psi) Ry(theta)
@@ -41,8 +52,11 @@ Built on ``matplotlib.figure.Figure`` with the Agg canvas: no global pyplot
 state, no display needed.  :func:`write_figures` writes PNG, PDF or SVG.
 """
 
+import json
 import math
 import pathlib
+import sys
+import textwrap
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -58,6 +72,7 @@ FORMATS = ("png", "pdf", "svg")
 DEFAULT_DPI = 200  # PNG resolution (dots per inch)
 WIDTH = 7.2  # figure width (in): a full text width
 MOVING_MEAN = 2.0  # s, window of the moving mean over the per-period actuator values
+MIN_MEAN_ROWS = 3  # rows the moving mean needs in its window to be drawn (fewer: it would be the rows themselves)
 DEGREES = 180.0 / math.pi
 ZOOM_MARGIN = 0.15  # fraction of the data range added around zoomed views
 
@@ -207,10 +222,26 @@ def _moving_mean(values, samples):
 
 
 # --- positions (Figs 4 and 7) ----------------------------------------------------------------------
-def _label_waypoints(ax, waypoints, east_north=True):
-    for k, point in enumerate(waypoints):
-        x, y = (point[1], point[0]) if east_north else (point[0], point[2])
-        ax.annotate(f"{k}", (x, y), xytext=(4, 4), textcoords="offset points", fontsize=7, color=RED, clip_on=True)
+LABEL_OFFSET = 4  # points from a marked point to its number
+LABEL_STEP = 11  # points between the numbers of points that would overlap (the later ones below the point)
+
+
+def label_offsets(x, y, x_span, y_span, share=0.03):
+    """Text offsets (points) of the numbers of the points ``(x, y)``: ``(4, 4)``, moved down ``LABEL_STEP`` points
+    per earlier point closer than ``share`` of the axis spans ``x_span``, ``y_span`` in both directions (a loop's
+    start and end waypoints coincide): below the point, inside axes whose top the path runs along."""
+    offsets = []
+    for k in range(len(x)):
+        near = sum(abs(x[k] - x[j]) < share * x_span and abs(y[k] - y[j]) < share * y_span for j in range(k))
+        offsets.append((LABEL_OFFSET, LABEL_OFFSET - LABEL_STEP * near))
+    return offsets
+
+
+def _label_points(ax, x, y, clip=True):
+    """Number the points ``(x, y)`` of ``ax`` (after its limits are set), overlapping numbers moved apart."""
+    x_span, y_span = np.ptp(ax.get_xlim()), np.ptp(ax.get_ylim())
+    for k, (a, b, offset) in enumerate(zip(x, y, label_offsets(x, y, x_span, y_span))):
+        ax.annotate(f"{k}", (a, b), xytext=offset, textcoords="offset points", fontsize=7, color=RED, clip_on=clip)
 
 
 def _curved(route):
@@ -284,15 +315,18 @@ def positions(traj, waypoints, route=None):
     plan.plot(traj.particle[:, 1], traj.particle[:, 0], "--", color=RED, linewidth=0.9, label="particle")
     marks = "the path's start and end (numbered)" if isinstance(route, curves.HelixPath) else "waypoints (numbered)"
     plan.plot(waypoints[:, 1], waypoints[:, 0], "x", color=RED, markersize=6, label=marks)
-    _label_waypoints(plan, waypoints)
     if traj.steps:
         plan.plot(traj.vrp[0, 1], traj.vrp[0, 0], "o", color=BLUE, markersize=4, label="start of the VRP")
     plan.set_xlim(*east)
     plan.set_ylim(*north)
     plan.set_aspect("equal", adjustable="box")
+    _label_points(plan, waypoints[:, 1], waypoints[:, 0])
     plan.set_xlabel("East $y_0$ (m)")
     plan.set_ylabel("North $x_0$ (m)")
-    plan.set_title("horizontal plane (equal scale; boxes: zooms)", fontsize=9)
+    title = "horizontal plane (equal scale; boxes: zooms)"
+    if aspect < 1.0:  # the plan's column: the title wrapped to its width (9 pt text: about 5 pt per character)
+        title = textwrap.fill(title, width=max(12, int(plan_width * 72 / 5.0) - 8))
+    plan.set_title(title, fontsize=9)
     _grid(plan)
 
     along_vrp, along_particle, along_waypoints = along_path(traj, waypoints, route)
@@ -302,11 +336,10 @@ def positions(traj, waypoints, route=None):
     side.plot(along_vrp, traj.vrp[:, 2], color=BLUE, linewidth=1.0)
     side.plot(along_particle, traj.particle[:, 2], "--", color=RED, linewidth=0.9)
     side.plot(along_waypoints, waypoints[:, 2], "x", color=RED, markersize=6)
-    for k, (s, z) in enumerate(zip(along_waypoints, waypoints[:, 2])):
-        side.annotate(f"{k}", (s, z), xytext=(4, 4), textcoords="offset points", fontsize=7, color=RED)
     depth = _limits(points[:, 2], 0.12, minimum=2.0)
     side.set_xlim(*_limits(np.concatenate([along_waypoints, along_vrp]), 0.03))
     side.set_ylim(depth[1], depth[0])  # depth down
+    _label_points(side, along_waypoints, waypoints[:, 2], clip=False)
     plane = _vertical_plane(route) if curved else None
     side.set_xlabel("horizontal distance along the path (m)" if plane is None else f"distance {plane[2]} (m)")
     side.set_ylabel("depth $z_0$ (m)")
@@ -663,21 +696,59 @@ def _limit_lines(ax, field, scale, values):
     return drawn
 
 
+def every_period_metrics(traj):
+    """The metrics over every period that a record keeping only every K-th row carries (``dict``), else None."""
+    if traj.keep_every > 1 and traj.every_period_metrics:
+        return json.loads(traj.every_period_metrics)
+    return None
+
+
+def _rows_words(traj):
+    """How the drawn rows were taken: ``"per period"``, or ``"kept rows (every K periods)"`` of a decimated record."""
+    return "per period" if traj.keep_every <= 1 else f"kept rows (every {traj.keep_every} periods)"
+
+
+def _mean_window(traj):
+    """Rows in the :data:`MOVING_MEAN` window at the rows' spacing ``traj.step``, or 0 when fewer than
+    :data:`MIN_MEAN_ROWS` fall in it (no mean is drawn)."""
+    window = max(1, int(round(MOVING_MEAN / traj.step)))
+    return window if window >= MIN_MEAN_ROWS else 0
+
+
+def saturated_percent(traj, k, every=None):
+    """Share of the time (%) the input ``k``'s demand exceeded its limit: over every period when ``every`` (the
+    metrics of :func:`every_period_metrics`) has it, else over the rows of ``traj``."""
+    label = traj.input_labels[k]
+    key = f"saturated_{metrics.ACTUATOR_NAMES.get(label, label)}_s"
+    if every is not None and key in every and every.get("duration_s"):
+        return 100.0 * float(every[key]) / float(every["duration_s"])
+    return 100.0 * float(traj.saturated[:, k].mean()) if traj.steps else 0.0
+
+
+def rms_rate_per_period(traj, k, every):
+    """RMS rate (rad/s) of input ``k`` over every period from the metrics ``every`` (the fins have one), or None."""
+    label = traj.input_labels[k]
+    key = f"rms_{metrics.ACTUATOR_NAMES.get(label, label)}_rate_rad_s"
+    value = every.get(key) if every is not None else None
+    return float(value) if value is not None and math.isfinite(value) else None
+
+
 def actuators(traj, vehicle):
     """Every applied actuator value (``vehicle``'s input layout) with its limits where they fall in range."""
     inputs = vehicle.input_layout
     figure = _figure(1.55 * inputs.size + 0.9)
     axes = np.atleast_1d(figure.subplots(inputs.size, 1, sharex=True))
-    window = max(1, int(round(MOVING_MEAN / traj.step)))
+    window = _mean_window(traj)
+    every = every_period_metrics(traj)
+    mean_words = f"{MOVING_MEAN:.0f} s mean" + ("" if traj.keep_every <= 1 else " of the kept rows")
     for k, (ax, field) in enumerate(zip(axes, inputs.fields)):
         scale, unit = _input_scale(field)
         values = traj.applied[:, k] * scale
-        _series(ax, traj.time, values, color=BLUE, linewidth=0.5, alpha=0.45, label="per period")
-        _series(
-            ax, traj.time, _moving_mean(values, window), color=BLUE, linewidth=1.2, label=f"{MOVING_MEAN:.0f} s mean"
-        )
+        _series(ax, traj.time, values, color=BLUE, linewidth=0.5, alpha=0.45, label=_rows_words(traj))
+        if window:
+            _series(ax, traj.time, _moving_mean(values, window), color=BLUE, linewidth=1.2, label=mean_words)
         limited = _limit_lines(ax, field, scale, values)
-        share = 100.0 * float(traj.saturated[:, k].mean()) if traj.steps else 0.0
+        share = saturated_percent(traj, k, every)
         ax.set_ylabel(f"{symbol(field.name)} ({unit})")
         ax.set_title(
             f"{field.description}; saturated {share:.1f} % of the time" + ("; dotted: limit" if limited else ""),
@@ -688,23 +759,33 @@ def actuators(traj, vehicle):
     axes[0].legend(loc="upper right", fontsize=7)
     _mark_switches(axes, traj)
     _time_axis(axes[-1], traj)
-    figure.suptitle(f"{traj.scenario}: actuators of the {vehicle.title} (applied)", fontsize=11)
+    what = "actuator commands of the" if vehicle.actuator_states else "actuators (applied) of the"
+    figure.suptitle(f"{traj.scenario}: {what} {vehicle.title}", fontsize=11)
     return figure
 
 
 def actuator_rates(traj, vehicle, rate_limits=None):
-    """Rates of the applied actuator values (per period and 2 s moving mean), with the rate limits if any."""
+    """Rates of the applied actuator values (per period and 2 s moving mean), with the rate limits if any.
+
+    A decimated record's rates are differences between its kept rows; its
+    per-period RMS, where the metrics have one (the fins), is the metrics'.
+    """
     inputs = vehicle.input_layout
     figure = _figure(1.55 * inputs.size + 0.9)
     axes = np.atleast_1d(figure.subplots(inputs.size, 1, sharex=True))
-    window = max(1, int(round(MOVING_MEAN / traj.step)))
+    window = _mean_window(traj)
+    every = every_period_metrics(traj)
+    decimated = traj.keep_every > 1
+    rows = "between kept rows" + (f" (every {traj.keep_every} periods)" if decimated else "")
+    mean_words = f"{MOVING_MEAN:.0f} s mean" + (" of the kept rows" if decimated else "")
     time = traj.time[1:] if traj.steps > 1 else np.zeros(0)
     for k, (ax, field) in enumerate(zip(axes, inputs.fields)):
         scale, unit = _input_scale(field)
         rate = np.diff(traj.applied[:, k]) / traj.step * scale if traj.steps > 1 else np.zeros(0)
-        smooth = _moving_mean(rate, window)
-        _series(ax, time, rate, color=BLUE, linewidth=0.5, alpha=0.45, label="per period")
-        _series(ax, time, smooth, color=BLUE, linewidth=1.2, label=f"{MOVING_MEAN:.0f} s mean")
+        _series(ax, time, rate, color=BLUE, linewidth=0.5, alpha=0.45, label=rows if decimated else "per period")
+        if window:
+            smooth = _moving_mean(rate, window)
+            _series(ax, time, smooth, color=BLUE, linewidth=1.2, label=mean_words)
         low, high = _limits(rate, 0.08, minimum=1.0)
         if rate_limits is not None and math.isfinite(rate_limits[k]):
             for limit in (-rate_limits[k] * scale, rate_limits[k] * scale):
@@ -712,19 +793,27 @@ def actuator_rates(traj, vehicle, rate_limits=None):
             low, high = min(low, -1.05 * rate_limits[k] * scale), max(high, 1.05 * rate_limits[k] * scale)
         ax.set_ylim(low, high)
         rms = float(np.sqrt(np.mean(rate**2))) if rate.size else math.nan
-        slow = float(np.sqrt(np.mean(smooth**2))) if rate.size else math.nan
         ax.set_ylabel(f"d{symbol(field.name)}/dt ({unit}/s)")
-        ax.set_title(
-            f"rate of the {field.description.split(';')[0]}; RMS {rms:.3g} {unit}/s per period, {slow:.3g} of the mean",
-            loc="left", fontsize=8,
-        )  # fmt: skip
+        text = f"rate of the {field.description.split(';')[0]}; RMS {rms:.3g} {unit}/s "
+        if decimated:
+            text += rows
+            per_period = rms_rate_per_period(traj, k, every)
+            if per_period is not None:
+                text += f", {per_period * scale:.3g} {unit}/s per period (metrics)"
+        else:
+            text += "per period"
+            if window:
+                slow = float(np.sqrt(np.mean(smooth**2))) if rate.size else math.nan
+                text += f", {slow:.3g} {unit}/s of the {MOVING_MEAN:.0f} s mean"
+        ax.set_title(text, loc="left", fontsize=8)
         ax.yaxis.set_major_locator(MaxNLocator(5))
         _grid(ax)
     axes[0].legend(loc="upper right", fontsize=7)
     _mark_switches(axes, traj)
     _time_axis(axes[-1], traj)
     limits = "dotted: rate limits" if rate_limits is not None else "no rate limits"
-    figure.suptitle(f"{traj.scenario}: actuator rates of the {vehicle.title} ({limits})", fontsize=11)
+    of = "actuator commands" if vehicle.actuator_states else "actuators"
+    figure.suptitle(f"{traj.scenario}: rates of the {of} of the {vehicle.title} ({limits})", fontsize=11)
     return figure
 
 
@@ -748,12 +837,19 @@ def figures(traj, waypoints, vehicle, rate_limits=None, route=None):
 def write_figures(traj, waypoints, folder, vehicle, format="png", dpi=DEFAULT_DPI, rate_limits=None, route=None):
     """Write every figure of :func:`figures` into ``folder`` as ``format`` (png, pdf or svg); returns the paths.
 
-    ``dpi`` sets the resolution of PNG files (and of any raster parts of the others).
+    ``dpi`` sets the resolution of PNG files (and of any raster parts of the others).  A record with fewer
+    than two rows (a run stopped at its start, or ``keep_every`` beyond its steps) has nothing to draw: no
+    figure is written, one line on stderr says so, and the list is empty.
     """
     if format not in FORMATS:
         raise ValueError(f"format must be one of {', '.join(FORMATS)}, got {format!r}")
     if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and dpi > 0):
         raise ValueError(f"dpi must be a number > 0, got {dpi!r}")
+    if traj.steps < 2:
+        kept = f"keep_every = {traj.keep_every} kept " if traj.keep_every > 1 else ""
+        print(f"vrpguide: no figures written: {kept}{traj.steps} row(s), fewer than the 2 a figure needs",
+              file=sys.stderr)  # fmt: skip
+        return []
     folder = pathlib.Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
