@@ -324,8 +324,8 @@ def positions(traj, waypoints, route=None):
     plan.set_xlabel("East $y_0$ (m)")
     plan.set_ylabel("North $x_0$ (m)")
     title = "horizontal plane (equal scale; boxes: zooms)"
-    if aspect < 1.0:  # the plan's column: the title wrapped to its width (9 pt text: about 5 pt per character)
-        title = textwrap.fill(title, width=max(12, int(plan_width * 72 / 5.0) - 8))
+    if aspect < 1.0:  # the plan's column: the title wrapped to its width (9 pt text: about 4.6 pt per character)
+        title = textwrap.fill(title, width=max(12, int(plan_width * 72 / 4.6) - 4))
     plan.set_title(title, fontsize=9)
     _grid(plan)
 
