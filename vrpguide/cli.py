@@ -250,8 +250,9 @@ def _simulate(args):
         traj.save(out / "trajectory.nc", scenario=case)
         (out / "scenario.toml").write_text(scenario.to_toml(case), encoding="utf-8")
         (out / "metrics.json").write_text(_dump(values))
+        paths = []
         if not args.no_figures:
-            plots.write_figures(
+            paths = plots.write_figures(
                 traj,
                 case.path.waypoints,
                 out,
@@ -266,7 +267,7 @@ def _simulate(args):
     else:
         _print_metrics(values)
         if out is not None:
-            figures = "" if args.no_figures else f" and {args.format.upper()} figures"
+            figures = f" and {args.format.upper()} figures" if paths else ""
             print(f"wrote trajectory.nc, scenario.toml, metrics.json{figures} to {out}")
     if traj.status != "complete":
         print(f"vrpguide simulate: the run did not complete its mission ({traj.status}): {traj.status_detail}",
