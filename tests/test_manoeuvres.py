@@ -391,6 +391,28 @@ def test_bad_arguments_raise_value_errors_naming_the_field(call, match):
         call(kinematic_vehicle())
 
 
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda v: manoeuvres.step_response(v, "rudder", duration=1e9), r"^duration must be .* \(0.0, 250000.0\] s"),
+        (lambda v: manoeuvres.step_response(v, "rudder", duration=2e5, step=0.01), r"\(0.0, 50000.0\] s"),
+        (lambda v: manoeuvres.zigzag(v, max_duration=1e9), r"^max_duration must be .* \(5000000 steps of 0.05 s\)"),
+    ],
+)
+def test_a_run_is_at_most_five_million_steps_as_a_simulation(call, match):
+    """The cap of a simulation (5,000,000 steps of the step h): a longer run would hold gigabytes of states."""
+    with pytest.raises(ValueError, match=match):
+        call(kinematic_vehicle())
+
+
+def test_a_step_duration_beyond_the_cap_is_a_one_line_cli_error(capsys):
+    from vrpguide import cli
+
+    assert cli.main(["manoeuvre", "step", "--duration", "1e9"]) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and "duration must be" in error and "5000000 steps" in error
+
+
 def test_vehicle_description_is_checked():
     good = kinematic_vehicle()
     with pytest.raises(ValueError, match="state_size"):

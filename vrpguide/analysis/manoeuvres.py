@@ -119,6 +119,7 @@ from vrpguide import validation
 
 DEFAULT_STEP = 0.05  # RK4 step h (s)
 MAX_STEP = 1.0  # largest RK4 step accepted (s)
+MAX_STEPS = 5_000_000  # longest run in RK4 steps, as a simulation's (vrpguide.simulation.scenario.MAX_STEPS)
 CHUNK_STEPS = 400  # steps per call of the accumulated integrator (20 s at h = 0.05 s)
 APPROACH_START_SPEED = 1.0  # forward speed the straight approach run starts from (m/s)
 APPROACH_TOLERANCE = 1e-7  # largest |rate| (except the position rates) of a steady straight run (SI units)
@@ -522,6 +523,14 @@ def _check_step(step):
     return validation.scalar(step, "step", 0.0, MAX_STEP, low_open=True, unit="s")
 
 
+def _check_duration(duration, name, step, high=math.inf):
+    """``duration`` (s) in ``(0, min(high, MAX_STEPS step)]``: at most ``MAX_STEPS`` RK4 steps of ``step`` (s)."""
+    longest = MAX_STEPS * step
+    if longest <= high:
+        return validation.scalar(duration, name, 0.0, longest, low_open=True, unit=f"s ({MAX_STEPS} steps of {step} s)")
+    return validation.scalar(duration, name, 0.0, high, low_open=True, unit="s")
+
+
 def _base_input(vehicle, propeller_rpm, stern_plane_deg):
     ui = np.array(vehicle.cruise_input, dtype=float)
     if propeller_rpm is not None:
@@ -728,7 +737,7 @@ def turning_circle(
     rudder = _check_rudder(vehicle, math.degrees(vehicle.rudder_limit) if rudder_deg is None else rudder_deg)
     ui = _base_input(vehicle, propeller_rpm, stern_plane_deg)
     if duration is not None:
-        duration = validation.scalar(duration, "duration", 0.0, TURN_MAX_DURATION, low_open=True, unit="s")
+        duration = _check_duration(duration, "duration", h, TURN_MAX_DURATION)
     runner = _Runner(vehicle, h)
     x0, approach_s = _approach(runner, vehicle, ui, speed)
     turn_input = ui.copy()
@@ -848,7 +857,7 @@ def zigzag(
     speed, propeller_rpm, stern_plane_deg, step
         As for :func:`turning_circle`.
     max_duration : float
-        Longest run (s).
+        Longest run (s), at most ``MAX_STEPS`` steps.
 
     Returns
     -------
@@ -864,7 +873,7 @@ def zigzag(
     h = _check_step(step)
     rudder = _check_rudder(vehicle, rudder_deg)
     switch = validation.scalar(heading_deg, "heading_deg", 0.0, 90.0, low_open=True, unit="deg")
-    max_duration = validation.scalar(max_duration, "max_duration", 0.0, low_open=True, unit="s")
+    max_duration = _check_duration(max_duration, "max_duration", h)
     ui = _base_input(vehicle, propeller_rpm, stern_plane_deg)
     runner = _Runner(vehicle, h, zigzag=True)
     x0, approach_s = _approach(runner, vehicle, ui, speed)
@@ -974,7 +983,7 @@ def step_response(
     speed, propeller_rpm, stern_plane_deg, step
         As for :func:`turning_circle`.
     duration : float
-        Length of the run after the step (s).
+        Length of the run after the step (s), at most ``MAX_STEPS`` steps.
 
     Raises
     ------
@@ -984,7 +993,7 @@ def step_response(
     if input not in STEP_INPUTS:
         raise ValueError(f"input must be one of {STEP_INPUTS}, got {input!r}")
     h = _check_step(step)
-    duration = validation.scalar(duration, "duration", 0.0, low_open=True, unit="s")
+    duration = _check_duration(duration, "duration", h)
     ui = _base_input(vehicle, propeller_rpm, stern_plane_deg)
     stepped = ui.copy()
     if input == "rudder":
