@@ -66,7 +66,8 @@ def test_toml_file(tmp_path):
             ("acceptance_radius = 4.0", "acceptance_radius = 400.0"),
             r"\[path\]: acceptance_radius must be smaller than half",
         ),
-        (("vrp = [2.0, 0.0, 0.0]", "vrp = [0.0, 0.0, 0.0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be > 0"),
+        (("vrp = [2.0, 0.0, 0.0]", "vrp = [0.0, 0.0, 0.0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be >= 0.01 m"),
+        (("vrp = [2.0, 0.0, 0.0]", "vrp = [1e-12, 0, 0]"), r"\[guidance\]: vrp\[0\] \(eps_x\) must be >= 0.01 m"),
         (("vrp = [2.0, 0.0, 0.0]", "vrp = [2.0, nan, 0.0]"), r"\[guidance\]: vrp\[1\] \(eps_y\) must be finite"),
         (("k_i = [0.01, 0.02, 0.02]", "k_i = [0.01, -0.02, 0.02]"), r"\[guidance\]: k_i\[1\] \(y_e\) must be >= 0"),
         (("k_i = [0.01, 0.02, 0.02]", "kp = [1, 1, 1]"), r"\[guidance\]: unknown field 'kp'"),
@@ -328,6 +329,127 @@ def test_degree_fields_equal_their_radian_fields():
 def test_angles_in_radians_beyond_two_pi_suggest_degrees(text, message):
     with pytest.raises(scenario.ScenarioError, match=message):
         scenario.from_dict(tomllib.loads(text))
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (
+            VALID.replace("direction = 1.0", "direction_deg = 400.0"),
+            r"\[current\]: direction_deg must be .* in \[-360.0",
+        ),
+        (
+            VALID.replace('kind = "constant"', 'kind = "gauss-markov"').replace(
+                "direction = 1.0", "direction_std_deg = -1"
+            ),
+            r"\[current\]: direction_std_deg must be a finite number in \[0.0, 360.0\] deg, got -1",
+        ),
+        (
+            _with({"initial": "attitude_deg = [0.0, 0.0, 400.0]"}),
+            r"\[initial\]: attitude_deg\[2\] must be .* deg, got 400",
+        ),
+        (
+            _with({"initial": "actuators_deg = [-400.0, 0.0, 1000.0]"}),
+            r"\[initial\]: actuators_deg\[0\] must be a finite number in \[-360.0, 360.0\] deg, got -400",
+        ),
+        (
+            VALID.replace("velocity = [1.5, 0, 0, 0, 0, 0]", "velocity_deg = [1.5, 0, 0, 0, nan, 0]"),
+            r"\[initial\]: velocity_deg\[4\] must be a finite number, got nan",
+        ),
+        (_with({"noise": "attitude_std_deg = 400.0"}), r"\[noise\]: attitude_std_deg must be .* \[0.0, 360.0\] deg"),
+        (
+            VALID.replace("rate_limits = [inf, inf, inf]", "rate_limits_deg = [-10.0, inf, 500.0]"),
+            r"\[guidance\]: rate_limits_deg\[0\] must be a finite number > 0.0 deg/s, got -10",
+        ),
+    ],
+)
+def test_degree_fields_are_checked_as_written_in_degrees(text, message):
+    """A ``_deg`` field out of range is named as written, with its range in degrees (no hint about radians)."""
+    with pytest.raises(scenario.ScenarioError, match=message) as raised:
+        scenario.from_dict(tomllib.loads(text))
+    assert "radians" not in str(raised.value) and "rad)" not in str(raised.value)
+
+
+@pytest.mark.parametrize(
+    "field, message",
+    [
+        ("start_angle_deg = 400.0", r"\[path\]: start_angle_deg must be a finite number in \[-360.0, 360.0\] deg"),
+        ("sweep_deg = 0.0", r"\[path\]: sweep_deg must be a finite number in \(0.0, 3600000.0\] deg, got 0.0"),
+    ],
+)
+def test_path_degree_fields_are_checked_as_written_in_degrees(field, message):
+    helix = 'name = "h"\n[path]\nkind = "helix"\ncentre = [0.0, 0.0, 10.0]\nradius = 20.0\nturns = 1.0\n'
+    text = helix.replace("turns = 1.0\n", "") if field.startswith("sweep") else helix
+    with pytest.raises(scenario.ScenarioError, match=message):
+        scenario.from_dict(tomllib.loads(text + field + "\n"))
+
+
+def test_infinite_rate_limits_in_degrees_mean_none():
+    text = VALID.replace("rate_limits = [inf, inf, inf]", "rate_limits_deg = [inf, 90.0, inf]")
+    assert scenario.from_dict(tomllib.loads(text)).settings.rate_limits == (math.inf, math.pi / 2, math.inf)
+
+
+STEEP_START = """
+name = "steep"
+vehicle = "{vehicle}"
+[path]
+waypoints = [[0.0, 0.0, 0.0], [100.0, 0.0, 5.0], [200.0, 50.0, 5.0]]
+{ending}
+[initial]
+{attitude}
+"""
+
+
+@pytest.mark.parametrize(
+    "ending, attitude",
+    [
+        ("acceptance_radius = 4.0", "attitude = [0, 1.57, 0]"),  # 89.95 deg, straight legs
+        ("turn_radius = 10.0", "attitude_deg = [0, 89.5, 0]"),  # curved: the loop would stop at step 0
+        ("acceptance_radius = 4.0", "attitude_deg = [0, -89.0, 0]"),  # the limit itself
+    ],
+)
+def test_an_euler_start_beyond_the_pitch_limit_is_refused_with_the_quaternion_hint(ending, attitude):
+    """The closed loop's Euler-angle pitch limit is 89 deg (closed_loop.EULER_PITCH_LIMIT): the start must be within."""
+    text = STEEP_START.format(vehicle="remus100", ending=ending, attitude=attitude)
+    message = (
+        r"\[initial\] attitude: initial_attitude\[1\] \(theta\) must be in \(-89, 89\) deg with Euler-angle "
+        r'attitude.*set \[simulation\] attitude = "quaternion"'
+    )
+    with pytest.raises(scenario.ScenarioError, match=message):
+        scenario.from_dict(tomllib.loads(text))
+    quaternion = scenario.from_dict(tomllib.loads(text + '[simulation]\nattitude = "quaternion"\n'))
+    assert abs(quaternion.initial_attitude[1]) >= math.radians(89.0)
+
+
+def test_an_euler_start_inside_the_pitch_limit_is_accepted_and_the_nps_auv_gets_no_quaternion_hint():
+    inside = STEEP_START.format(
+        vehicle="remus100", ending="acceptance_radius = 4.0", attitude="attitude_deg = [0, 88.9, 0]"
+    )
+    assert scenario.from_dict(tomllib.loads(inside)).initial_attitude[1] == pytest.approx(math.radians(88.9))
+    steep = STEEP_START.format(
+        vehicle="npsauv", ending="acceptance_radius = 4.0", attitude="attitude_deg = [0, 89.5, 0]"
+    )
+    with pytest.raises(
+        scenario.ScenarioError, match=r"theta.*the NPS AUV model has Euler-angle attitude only"
+    ) as raised:
+        scenario.from_dict(tomllib.loads(steep))
+    assert "quaternion" not in str(raised.value)
+
+
+def test_the_built_ins_start_level_within_the_pitch_limit():
+    for name in scenario.builtin_names():
+        assert scenario.builtin(name).initial_attitude[1] == 0.0
+
+
+@pytest.mark.parametrize("eps_x, accepted", [(0.01, True), (0.0099, False), (1e-12, False), (-1.0, False)])
+def test_the_vrp_lies_at_least_1_cm_ahead_of_the_origin(eps_x, accepted):
+    from vrpguide.loop.settings import GuidanceSettings
+
+    if accepted:
+        assert GuidanceSettings(vrp=(eps_x, 0.0, 0.0)).vrp[0] == eps_x
+    else:
+        with pytest.raises(ValueError, match=r"vrp\[0\] \(eps_x\) must be >= 0.01 m, got"):
+            GuidanceSettings(vrp=(eps_x, 0.0, 0.0))
 
 
 def test_python_angles_beyond_two_pi_are_errors():

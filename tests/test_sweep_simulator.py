@@ -70,6 +70,63 @@ def test_unknown_factors_are_named(name, message):
         factors.apply(scenario.builtin("mss-remus100"), name, 1.0)
 
 
+def test_a_factor_in_degrees_is_checked_as_written():
+    with pytest.raises(ValueError, match=r"direction_deg must be a finite number in \[-360.0, 360.0\] deg, got 400"):
+        factors.apply(scenario.builtin("mss-remus100"), "current.direction_deg", 400.0)
+    with pytest.raises(ValueError, match=r"^factor \"initial.psi_deg\" = -400.0: psi_deg must be .* deg, got -400"):
+        factors.apply_all(scenario.builtin("mss-remus100"), {"current.speed": 0.2, "initial.psi_deg": -400.0})
+
+
+def _spec(tmp_path, scenario_name, factor, values):
+    file = tmp_path / "spec.toml"
+    file.write_text(f'scenario = "{scenario_name}"\n[design]\nkind = "grid"\n[factors]\n"{factor}" = {values}\n')
+    return file
+
+
+@pytest.mark.parametrize(
+    "factor, values, message",
+    [
+        ("current.speed", "[-1.0, 0.8]", r'factor "current.speed" = -1.0: current speed must be .* >= 0.0 m/s'),
+        ("guidance.vrp_x", "[0.0, 3.0]", r'factor "guidance.vrp_x" = 0.0: vrp\[0\] \(eps_x\) must be >= 0.01 m'),
+        (
+            "noise.attitude_std",
+            "[0.0, 7.0]",
+            r'factor "noise.attitude_std" = 7.0: attitude_std must be',
+        ),  # the high end
+        ("guidance.law", '["vrp", "pid"]', r'factor "guidance.law" = "pid": '),  # every level
+    ],
+)
+def test_a_value_the_scenario_does_not_take_names_the_spec_and_the_factor(tmp_path, capsys, factor, values, message):
+    file = _spec(tmp_path, "mss-remus100", factor, values)
+    spec = designs.load_spec(file)
+    with pytest.raises(designs.SpecError, match=f"^sweep spec {file}: " + message):
+        sweep_run.check_factors(sweep_run.ScenarioRun.of(spec.scenario), spec)
+    assert cli.main(["sweep", str(file), "--out", str(tmp_path / "out")]) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and f"sweep spec {file}: factor" in error and not (tmp_path / "out").exists()
+
+
+def test_a_misspelt_scenario_lists_the_built_ins(tmp_path, capsys):
+    file = _spec(tmp_path, "mss-remus10", "current.speed", "[0.0, 0.8]")
+    with pytest.raises(scenario.ScenarioError, match=r"'mss-remus10' is neither a built-in scenario \(.*mss-remus100"):
+        sweep_run.ScenarioRun.of(designs.load_spec(file).scenario)
+    assert cli.main(["sweep", str(file), "--out", str(tmp_path / "out")]) == 2
+    assert "Errno" not in capsys.readouterr().err
+
+
+def test_an_output_folder_that_cannot_be_made_is_named(tmp_path, capsys):
+    file = _spec(tmp_path, "mss-remus100", "current.speed", "[0.0, 0.8]")
+    (tmp_path / "plain").write_text("")
+    out = tmp_path / "plain" / "sw"  # a folder inside a file cannot be created (as one without write permission)
+    with pytest.raises(
+        sweep.SweepDirectoryError, match=f"cannot write the sweep's output folder {out}: Not a directory"
+    ):
+        sweep.run_sweep(file, out, lambda request: {}, executor="thread", progress=False)
+    assert cli.main(["sweep", str(file), "--out", str(out)]) == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and str(out) in error and "Errno" not in error
+
+
 def test_the_issue_example_runs_and_is_checked_before_any_run(tmp_path, capsys):
     """The example spec works as written (256 Sobol points); a misspelt factor fails before the first run."""
     out = tmp_path / "example"

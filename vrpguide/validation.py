@@ -91,6 +91,17 @@ def angle(value, name):
     return number
 
 
+def degrees(
+    value, name: str, low: float = -360.0, high: float = 360.0, low_open: bool = False, unit: str = "deg"
+) -> float:
+    """``value``, an angle (or angular rate) as written in degrees (a ``*_deg`` field), in ``[low, high]`` deg.
+
+    Checked before the conversion to radians, so that a message names the
+    ``_deg`` field and its range in degrees; by default one turn either way.
+    """
+    return scalar(value, name, low, high, low_open=low_open, unit=unit)
+
+
 def _interval_text(low, high, low_open, high_open, unit):
     suffix = f" {unit}" if unit else ""
     if low == -math.inf and high == math.inf:

@@ -22,6 +22,11 @@ from vrpguide import validation
 from vrpguide.layouts import Field, Layout
 
 DOF_LABELS = ("u", "v", "w", "p", "q", "r")
+# The smallest eps_x (m): the Handy Matrix (eq. 16) has entries +-1/eps_x, so the commanded pitch and yaw rates
+# scale as 1/eps_x; 1 cm is 150 times closer than the default 1.5 m, and the built-ins paper-ideal, paper-current,
+# mss-remus100 and npsauv-survey still complete with it, while at 1 mm they diverge (or leave the NPS AUV model's
+# domain) within 200 s.
+MIN_VRP_X = 0.01
 AXIS_LABELS = ("x_e", "y_e", "z_e")
 
 
@@ -81,10 +86,11 @@ class GuidanceSettings:
 
     def __post_init__(self):
         vrp = validation.vector(self.vrp, "vrp", 3, ("eps_x", "eps_y", "eps_z"))
-        if vrp[0] <= 0.0:
+        if not vrp[0] >= MIN_VRP_X:
             raise ValueError(
-                f"vrp[0] (eps_x) must be > 0 m, got {vrp[0]}: the VRP lies ahead of the body origin "
-                "(paper Sec. II; eps_x = 0 makes the Handy Matrix singular, a VRP behind turns the vehicle around)"
+                f"vrp[0] (eps_x) must be >= {MIN_VRP_X} m, got {vrp[0]}: the VRP lies ahead of the body origin "
+                "(paper Sec. II; eps_x = 0 makes the Handy Matrix singular, and its 1/eps_x entries (eq. 16) make the "
+                "commanded rates grow without bound as eps_x -> 0; a VRP behind turns the vehicle around)"
             )
         _nonnegative_vector(self.inner_gains, "inner_gains", 6, DOF_LABELS, "1/s")
         k_p = _nonnegative_vector(self.k_p, "k_p", 3, AXIS_LABELS, "1/s")

@@ -27,11 +27,13 @@ Unknown names are a ValueError naming the factor and what exists.
 """
 
 import dataclasses
+import json
 import math
 
 import casadi as ca
 import numpy as np
 
+from vrpguide import validation
 from vrpguide.guidance import mission, path
 from vrpguide.loop import settings
 from vrpguide.simulation import scenario as scenarios
@@ -49,15 +51,21 @@ INITIAL_FIELDS = {
     "initial_attitude": ("phi", "theta", "psi"),
 }
 ANGLES = {"direction", "phi", "theta", "psi", "attitude_std", "direction_std"}
+DEVIATIONS = {"attitude_std", "direction_std"}  # standard deviations: in [0, 360] deg; other angles in [-360, 360]
 
 
 def _radians(name, value):
-    """``(field, value in SI)``: a ``*_deg`` name gives the radian field and the converted value."""
+    """``(field, value in SI)``: a ``*_deg`` name gives the radian field and the converted value.
+
+    The value of a ``*_deg`` name is checked as written, in degrees (one turn either way; a standard deviation in
+    ``[0, 360]`` deg), so that a message names the ``_deg`` field.
+    """
     if name.endswith("_deg"):
         field = name[: -len("_deg")]
         if field not in ANGLES:
             raise ValueError(f"{name}: only angles take a _deg variant ({', '.join(sorted(ANGLES))})")
-        return field, math.radians(float(value))
+        low = 0.0 if field in DEVIATIONS else -360.0
+        return field, math.radians(validation.degrees(value, name, low, 360.0))
     return name, value
 
 
@@ -152,7 +160,13 @@ def apply(case, name, value):
 
 
 def apply_all(case, factors):
-    """``case`` with every factor of ``{name: value}`` applied, in the order given."""
+    """``case`` with every factor of ``{name: value}`` applied, in the order given.
+
+    A factor the scenario does not take is a ValueError that begins with the factor's name and value.
+    """
     for name, value in factors.items():
-        case = apply(case, name, value)
+        try:
+            case = apply(case, name, value)
+        except (ValueError, TypeError) as error:
+            raise ValueError(f"factor {json.dumps(name)} = {json.dumps(value, default=str)}: {error}") from error
     return case

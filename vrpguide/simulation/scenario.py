@@ -167,7 +167,7 @@ class Scenario:
         for k, label in enumerate(("phi", "theta", "psi")):
             validation.angle(attitude[k], f"initial_attitude[{k}] ({label})")
         if self.attitude == kinematics.EULER:
-            validation.regular_pitch(attitude[1], "initial_attitude[1]")
+            _check_euler_pitch(attitude[1], self.vehicle)
         inputs = self.vehicle.input_layout
         validation.vector(self.initial_actuators, "initial_actuators", inputs.size, inputs.labels)
         if self.initial_varpi is not None and self.structure == curves.CURVES:
@@ -274,6 +274,27 @@ def _check_euler_path(route):
             )
 
 
+def _check_euler_pitch(theta, vehicle):
+    """Raise unless the initial pitch ``theta`` (rad) is inside the Euler-angle pitch limit of the closed loop.
+
+    :data:`~vrpguide.loop.closed_loop.EULER_PITCH_LIMIT` is where a curved path's step stops with model_domain
+    (the Euler-angle rates of eq. 2b grow as ``1 / cos theta``); a start beyond it would stop at step 0 there, and on
+    straight legs run on rates within 1 deg of the singularity.
+    """
+    limit = closed_loop.EULER_PITCH_LIMIT
+    if abs(theta) < limit:
+        return
+    if kinematics.QUATERNION in vehicle.attitudes:
+        hint = 'for a steeper start set [simulation] attitude = "quaternion" (Scenario(attitude="quaternion"))'
+    else:
+        hint = f"the {vehicle.title} model has Euler-angle attitude only"
+    raise ValueError(
+        f"initial_attitude[1] (theta) must be in (-{math.degrees(limit):.4g}, {math.degrees(limit):.4g}) deg with "
+        f"Euler-angle attitude (eq. 2b is singular at +-90 deg), got {math.degrees(theta):.6g} deg "
+        f"({float(theta)!r} rad); {hint}"
+    )
+
+
 def _check_vertical_integral(route, settings):
     """Raise if the curved path ``route`` passes the vertical (within 1 deg) with cross- or vertical-track
     integral action.
@@ -367,6 +388,20 @@ ANGLE_FIELDS = {
     "[path]": {"start_angle": "angle", "sweep": "turn"},  # a sweep may exceed one turn: converted, not bounded
 }
 DEGREES_SUFFIX = "_deg"
+HELIX_TURNS = 1e4  # the most turns of a helix or arc (curves.HelixPath: sweep <= 2 pi 1e4 rad)
+# The range of each <field>_deg as written (its angle entries, in deg or deg/s): (low, high, low open, unit, inf
+# allowed); checked before the conversion, so that a message names the _deg field and the range in degrees.
+DEGREE_RANGES = {
+    ("[initial]", "attitude"): (-360.0, 360.0, False, "deg", False),
+    ("[initial]", "actuators"): (-360.0, 360.0, False, "deg", False),
+    ("[initial]", "velocity"): (-math.inf, math.inf, False, "deg/s", False),
+    ("[noise]", "attitude_std"): (0.0, 360.0, False, "deg", False),
+    ("[current]", "direction"): (-360.0, 360.0, False, "deg", False),
+    ("[current]", "direction_std"): (0.0, 360.0, False, "deg", False),
+    ("[guidance]", "rate_limits"): (0.0, math.inf, True, "deg/s", True),
+    ("[path]", "start_angle"): (-360.0, 360.0, False, "deg", False),
+    ("[path]", "sweep"): (0.0, 360.0 * HELIX_TURNS, True, "deg", False),
+}
 
 
 def _check_keys(table, allowed, where, source):
@@ -452,7 +487,8 @@ def _angle_entries(where, name, value, vehicle):
 def _in_degrees(table, where, vehicle, source):
     """``table`` (type-checked) with each ``<angle field>_deg`` converted to its radian field.
 
-    An angle given in radians outside ``[-2 pi, 2 pi]`` is an error that suggests the ``_deg`` field.
+    An angle given in radians outside ``[-2 pi, 2 pi]`` is an error that suggests the ``_deg`` field; a ``_deg``
+    field is checked as written, in degrees (``DEGREE_RANGES``).
     """
     table = dict(table)
     for name, kind in ANGLE_FIELDS.get(where, {}).items():
@@ -473,6 +509,12 @@ def _in_degrees(table, where, vehicle, source):
         if degrees in table:
             value = table.pop(degrees)
             entries = _angle_entries(where, name, value, vehicle)
+            low, high, low_open, unit, infinite = DEGREE_RANGES[(where, name)]
+            for k in [None] if entries is None else entries:
+                written = value if k is None else value[k]
+                label = degrees if k is None else f"{degrees}[{k}]"
+                if not (infinite and written == math.inf):
+                    _field(source, where, lambda: validation.degrees(written, label, low, high, low_open, unit))
             if entries is None:
                 table[name] = math.radians(value)
             else:
@@ -677,22 +719,17 @@ def _path(table, source, vehicle):
     )
 
 
-HELIX_TURNS = 1e4  # the most turns of a helix or arc (curves.HelixPath: sweep <= 2 pi 1e4 rad)
-
-
 def _check_helix_fields(table, kind, climb):
-    """Check the helix fields as written (before conversion: ``turns``, ``depth_change_per_turn`` and the
-    ``_deg`` fields), so that a message names the field of the file; an arc has no climb."""
+    """Check the helix fields as written (before conversion: ``turns`` and ``depth_change_per_turn``; the ``_deg``
+    fields are checked by ``DEGREE_RANGES``), so that a message names the field of the file; an arc has no climb."""
     largest = curves.LARGEST_RADIUS
     ranges = {
         "turns": (0.0, HELIX_TURNS, ""),
-        "sweep_deg": (0.0, 360.0 * HELIX_TURNS, "deg"),
         "depth_change_per_turn": (-2 * math.pi * largest, 2 * math.pi * largest, "m"),
-        "start_angle_deg": (-360.0, 360.0, "deg"),
     }
     for name, (low, high, unit) in ranges.items():
         if name in table:
-            validation.scalar(table[name], name, low, high, low_open=name in ("turns", "sweep_deg"), unit=unit)
+            validation.scalar(table[name], name, low, high, low_open=name == "turns", unit=unit)
     if kind == "arc" and climb is not None and table[climb] != 0:
         raise ValueError(
             f'kind = "arc" is a circular arc (no climb): {climb} must be 0, got {table[climb]!r}; for a climb or '
@@ -847,6 +884,11 @@ def resolve(name_or_file):
         if not candidate.is_file():
             raise ScenarioError(f"{name_or_file}: no such file")
         return load(candidate)
-    raise ScenarioError(
+    raise unknown(name_or_file)
+
+
+def unknown(name_or_file):
+    """The :class:`ScenarioError` of a name that is neither a built-in scenario nor a file (listing the built-ins)."""
+    return ScenarioError(
         f"{name_or_file!r} is neither a built-in scenario ({', '.join(builtin_names())}) nor a TOML file"
     )

@@ -252,7 +252,7 @@ class SweepFailed(RuntimeError):
 
 
 class SweepDirectoryError(ValueError):
-    """The output folder holds another sweep, or results without a manifest."""
+    """The output folder holds another sweep, or results without a manifest, or cannot be written."""
 
 
 def plan_runs(spec: SweepSpec) -> list[RunRequest]:
@@ -479,8 +479,12 @@ class _Folder:
 
     def open(self, design_sha256, session):
         """Lock and create the folder and its manifest, or check that it holds this very sweep; clear temporaries."""
-        self.path.mkdir(parents=True, exist_ok=True)
-        self._lock()
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            self._lock()
+        except OSError as error:
+            reason = error.strerror or type(error).__name__
+            raise SweepDirectoryError(f"cannot write the sweep's output folder {self.path}: {reason}") from error
         try:
             self._open(design_sha256, session)
         except BaseException:

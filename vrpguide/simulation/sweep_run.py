@@ -17,14 +17,15 @@ NaN after the run ended) and, when asked for, its trajectory.
 
 import dataclasses
 import functools
+import json
 import math
 import pathlib
 import tomllib
 
 import numpy as np
 
+from vrpguide.simulation import designs, metrics, scenario, simulate
 from vrpguide.simulation import factors as factor_names
-from vrpguide.simulation import metrics, scenario, simulate
 from vrpguide.simulation.sweep import RunOutput, TimeSeries
 
 ENVELOPE_BIN = 10.0  # s, the time bins of the error envelopes
@@ -67,6 +68,8 @@ class ScenarioRun:
         file = pathlib.Path(name_or_path)
         if not file.is_absolute() and base is not None:
             file = pathlib.Path(base) / file
+        if not file.is_file():
+            raise scenario.unknown(str(name_or_path))
         return cls(file.read_text(encoding="utf-8"), True, str(file), backend, fused)
 
     def scenario(self):
@@ -151,11 +154,21 @@ def _series(traj):
 
 
 def check_factors(run, spec):
-    """Raise ValueError naming the first factor of ``spec`` that the scenario does not have (before any run)."""
+    """Raise a :class:`~vrpguide.simulation.designs.SpecError` naming the spec file, the first factor of ``spec``
+    the scenario does not have or does not take, and its value (before any run).
+
+    Each factor alone is applied to the scenario at each of its levels, or at both ends of its range.
+    """
     base = run.scenario()
     for factor in spec.factors:
-        value = factor.levels[0] if factor.discrete else factor.low
-        factor_names.apply(base, factor.name, value)
+        for value in factor.levels if factor.discrete else (factor.low, factor.high):
+            try:
+                factor_names.apply(base, factor.name, value)
+            except (ValueError, TypeError) as error:
+                written = json.dumps(value, default=str)
+                raise designs.SpecError(
+                    f"sweep spec {spec.source}: factor {json.dumps(factor.name)} = {written}: {error}"
+                ) from error
 
 
 UNIT_SUFFIXES = (("_rad_s", "rad/s"), ("_rpm", "rpm"), ("_rad", "rad"), ("_m", "m"), ("_s", "s"))
