@@ -1,7 +1,8 @@
 """Sweep factors: a scenario field named ``"<section>.<field>"``, applied to a :class:`Scenario`.
 
 Every field a scenario has can be a factor of a sweep (SI units and radians;
-an angle also as ``<name>_deg`` in degrees):
+an angle also as ``<name>_deg`` in degrees, checked as written: one turn either
+way, a standard deviation in ``[0, 360]`` deg):
 
 ``initial.cross_offset``, ``initial.along_offset``, ``initial.vertical_offset`` (m)
     the start moved across, along and below the first leg (its path frame, eq. 11); the
@@ -23,7 +24,9 @@ an angle also as ``<name>_deg`` in degrees):
     ``added_mass_scale``, ...); the autopilot keeps the nominal model.
 ``path.acceptance_radius`` (m), ``duration`` (s)
 
-Unknown names are a ValueError naming the factor and what exists.
+Unknown names are a ValueError naming the factor and what exists; in
+:func:`apply_all` a value the scenario does not take is a ValueError that
+begins with the factor's name and value.
 """
 
 import dataclasses

@@ -24,7 +24,10 @@ naming the section and the field.  Angle fields (``ANGLE_FIELDS``: attitude,
 fin angles, rates, the current's direction) are also accepted in degrees as
 ``<field>_deg`` (``direction_deg = 90.0``; in a vector only the entries in rad
 or rad/s convert, rpm stays rpm); an angle in radians outside ``[-2 pi, 2 pi]``
-is an error that suggests the ``_deg`` field.  ``[path]`` has a ``kind``
+is an error that suggests the ``_deg`` field, and a ``_deg`` field is checked
+as written, in degrees (``DEGREE_RANGES``).  With Euler-angle attitude the
+initial pitch must lie inside the closed loop's limit
+(:data:`~vrpguide.loop.closed_loop.EULER_PITCH_LIMIT`, 89 deg).  ``[path]`` has a ``kind``
 (:data:`PATH_KINDS`): ``"waypoints"`` (the default: ``waypoints``,
 ``acceptance_radius``, ``finish``; with ``turn_radius`` instead of
 ``acceptance_radius`` the legs are joined by arcs,
@@ -578,7 +581,7 @@ def from_dict(data, source="<scenario>"):
 
     Every field is type-checked (a message names the section and the field);
     angle fields (see ``ANGLE_FIELDS``) are also accepted in degrees as
-    ``<field>_deg``, and an angle in radians outside ``[-2 pi, 2 pi]`` is an error.
+    ``<field>_deg`` (checked in degrees as written), and an angle in radians outside ``[-2 pi, 2 pi]`` is an error.
     """
     _check_keys(data, _TOP, "top level", source)
     for required in ("name", "path"):
