@@ -277,14 +277,17 @@ def _simulate(args):
 
 def _sweep(args):
     from vrpguide.native import compiled
-    from vrpguide.simulation import designs, sweep, sweep_run, sweep_summary
+    from vrpguide.simulation import designs, scenario, sweep, sweep_run, sweep_summary
 
     spec = designs.load_spec(args.spec)
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file; give a folder for the sweep's results")
     if not args.summary_only:
-        run = sweep_run.ScenarioRun.of(spec.scenario_path or spec.scenario, backend=args.backend)
+        try:
+            run = sweep_run.ScenarioRun.of(spec.scenario_path or spec.scenario, backend=args.backend)
+        except scenario.ScenarioError as error:
+            raise designs.SpecError(f"sweep spec {spec.source}: scenario: {error}") from None
         sweep_run.check_factors(run, spec)
         units = {**sweep_run.factor_units(spec)}
         compiler = compiled.find_compiler()
@@ -382,6 +385,7 @@ MANOEUVRE_OPTIONS = {
     "heading_deg": "--heading-deg",
     "amplitude_deg": "--amplitude-deg",
     "propeller_rpm": "--rpm",
+    "duration": "--duration",
 }
 
 
