@@ -323,3 +323,11 @@ def test_the_loop_positions_titles_fit_and_its_labels_do_not_overlap(loop):
         for i in range(len(boxes)):
             for j in range(i):
                 assert not boxes[i].overlaps(boxes[j]), (ax.get_title(), numbers[i].get_text(), numbers[j].get_text())
+
+
+def test_angles_are_drawn_relative_to_the_path_only_when_it_turns_more_than_once():
+    from vrpguide.analysis import plots
+
+    assert not plots.turns_more_than_once(np.array([0.0, 90.0, 350.0]))  # a waypoint mission's legs
+    assert plots.turns_more_than_once(np.linspace(0.0, 1078.0, 50))  # three turns of a helix
+    assert not plots.turns_more_than_once(np.zeros(0))

@@ -204,6 +204,16 @@ def _unwrapped_degrees(angles):
     return np.degrees(np.unwrap(angles)) if len(angles) else np.zeros(0)
 
 
+def turns_more_than_once(angles_deg):
+    """Whether ``angles_deg`` (unwrapped, deg) span more than a turn: then a figure draws angles relative to them."""
+    return bool(len(angles_deg)) and float(np.ptp(angles_deg)) > 360.0
+
+
+def reference_turns(traj):
+    """The path azimuth ``chi_p`` of ``traj``, unwrapped (deg)."""
+    return _unwrapped_degrees(traj.path_angles[:, 0])
+
+
 def _on_branch_of(reference, angles):
     """``angles`` (deg) moved by whole turns, sample by sample, to within 180 deg of ``reference`` (deg): a course
     drawn beside the yaw shows their difference (the crab angle), whichever way each was unwrapped."""
@@ -540,17 +550,25 @@ def pitch_yaw(traj):
     reference = _unwrapped_degrees(traj.path_angles[:, 0])
     course = _unwrapped_degrees(chi)
     course, reference = _on_branch_of(psi, course), _on_branch_of(psi, reference)  # the same branch for all three
-    _series(bottom, traj.time, psi, color=BLUE, linewidth=0.9, label=r"yaw $\psi$")
-    _series(bottom, traj.time, course, color=GREEN, linewidth=0.9, label=r"course $\chi$ (over ground)")
-    _series(bottom, traj.time, reference, "--", color=RED, linewidth=1.0, label=r"path azimuth $\chi_p$")
-    bottom.set_ylabel(r"$\psi$, $\chi$, $\chi_p$ (deg)")
+    relative = turns_more_than_once(reference)
+    if relative:  # a helix: the angles grow by turns; their differences (the crab angles) are what can be read
+        psi, course, reference = psi - reference, course - reference, np.zeros_like(reference)
+    _series(bottom, traj.time, psi, color=BLUE, linewidth=0.9, label=r"yaw $\psi$" + (r" $-\ \chi_p$" * relative))
+    _series(bottom, traj.time, course, color=GREEN, linewidth=0.9,
+            label=r"course $\chi$ (over ground)" + (r" $-\ \chi_p$" * relative))  # fmt: skip
+    _series(bottom, traj.time, reference, "--", color=RED, linewidth=1.0, label=r"path azimuth $\chi_p$"
+            + (" (the zero line)" * relative))  # fmt: skip
+    bottom.set_ylabel(r"$\psi$, $\chi$ relative to $\chi_p$ (deg)" if relative else r"$\psi$, $\chi$, $\chi_p$ (deg)")
     bottom.legend(loc="best", fontsize=8)
     for ax in (top, bottom):
         _grid(ax)
     _mark_switches((top, bottom), traj)
     _time_axis(bottom, traj)
     top.set_title("pitch against flight path and path elevation", fontsize=9)
-    bottom.set_title("yaw against course and path azimuth (their difference: the crab angle)", fontsize=9)
+    title = "yaw against course and path azimuth (their difference: the crab angle)"
+    if relative:
+        title = f"yaw and course relative to the path azimuth, which turns {np.ptp(reference_turns(traj)):.0f} deg"
+    bottom.set_title(title, fontsize=9)
     note = "\n(ZYX angles of the quaternion, |theta| <= 90 deg: past the vertical psi and phi turn 180 deg)"
     figure.suptitle(f"{traj.scenario}: attitude, course and path angles{note if _quaternion(traj) else ''}",
                     fontsize=11 if not _quaternion(traj) else 9)  # fmt: skip
