@@ -46,7 +46,7 @@ On a curved path (``route``, a path of :mod:`vrpguide.guidance.curves`) the
 designed path is drawn (grey) beside the particle, the vertical profile runs
 over the horizontal distance along the path itself (:func:`along_path`), the
 marked points are the path's (a helix's start and end), and the second zoom
-shows the largest settled error.
+shows the largest settled cross-track error |y_e|.
 
 Built on ``matplotlib.figure.Figure`` with the Agg canvas: no global pyplot
 state, no display needed.  :func:`write_figures` writes PNG, PDF or SVG.
@@ -264,15 +264,15 @@ def _zoom_windows(traj, curved=False):
     The start, until ``|eps|`` first falls below ``max(THRESHOLD, |eps(0)| / 10)`` (at least 20 s, at most
     120 s), and the switch with the largest error, from 10 s before it until the error is below a tenth of its
     peak (at most 40 s after it); on a curved path instead of the switch, 2.5 s on either side of the largest
-    settled error.
+    settled cross-track error ``|y_e|`` (the horizontal views show it; an along-track error lies along the path).
     """
     if curved and traj.steps >= 2:
         windows = _zoom_windows(traj)[:1]
         settled = metrics.settled_mask(traj)
         if settled.any():
-            size = np.where(settled, np.linalg.norm(traj.errors, axis=1), -1.0)
+            size = np.where(settled, np.abs(traj.errors[:, 1]), -1.0)
             peak, half = int(np.argmax(size)), int(round(2.5 / traj.step))
-            windows.append(("largest settled error", max(0, peak - half), min(traj.steps, peak + half + 1)))
+            windows.append(("largest settled |y_e|", max(0, peak - half), min(traj.steps, peak + half + 1)))
         return windows
     if traj.steps < 2:
         return []
