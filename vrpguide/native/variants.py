@@ -263,7 +263,7 @@ def library(variant, announce=True, fused=False):
         outcome = _outcome(variant, bool(fused))
         if outcome.library is None and announce and not outcome.announced:
             outcome.announced = True
-            print(f"vrpguide: {outcome.reason}; using the CasADi virtual machine, ~15x slower", file=sys.stderr)
+            print(f"vrpguide: {outcome.reason}; using the CasADi virtual machine, ~10x slower", file=sys.stderr)
         return outcome.library
 
 
