@@ -57,7 +57,9 @@ def test_a_signal_stops_a_cli_batch_writes_the_finished_runs_and_exits_130(tmp_p
 
 
 SCRIPT = """
+import signal
 import sys
+signal.signal(signal.SIGINT, signal.default_int_handler)  # Ctrl-C raises, even if this process inherited it ignored
 from vrpguide.simulation import batch, scenario, simulate
 case = scenario.builtin("mss-remus100")
 simulate.engine(case.vehicle, "auto", case.law)  # built (or loaded) before the signal: the test is of the batch
