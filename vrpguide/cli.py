@@ -289,7 +289,7 @@ def _sweep(args):
         except scenario.ScenarioError as error:
             raise designs.SpecError(f"sweep spec {spec.source}: scenario: {error}") from None
         sweep_run.check_factors(run, spec)
-        units = {**sweep_run.factor_units(spec)}
+        units = sweep_run.factor_units(spec)
         compiler = compiled.find_compiler()
         try:
             result = sweep.run_sweep(
@@ -615,7 +615,7 @@ def build_parser():
     sweep.add_argument("--workers", type=_positive(int, "--workers"), help="local workers (default: every core)")
     sweep.add_argument("--executor", choices=("thread", "process"), default="thread", help="local workers' kind")
     sweep.add_argument("--backend", choices=simulate.BACKENDS, default="auto", help="compiled C or the virtual machine")
-    sweep.add_argument("--format", choices=("png", "pdf", "svg"), default="png", help="format of the figures")
+    sweep.add_argument("--format", choices=FIGURE_FORMATS, default="png", help="format of the figures")
     sweep.add_argument("--json", action="store_true", help="print one JSON object")
     sweep.set_defaults(run=_sweep)
 

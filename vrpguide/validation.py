@@ -80,9 +80,7 @@ def scalar(
 
 def angle(value, name):
     """``value`` as a finite angle (rad) in ``[-2 pi, 2 pi]``; a larger one is taken for degrees given by mistake."""
-    number = scalar(value, name, unit="rad")  # a number
-    if not math.isfinite(number):
-        raise ValueError(f"{name} must be a finite angle in radians in [-2 pi, 2 pi], got {value!r}")
+    number = scalar(value, name, unit="rad")  # a finite number
     if abs(number) > 2 * math.pi:
         raise ValueError(
             f"{name} must be an angle in radians in [-2 pi, 2 pi], got {value!r} "

@@ -433,7 +433,7 @@ def _column(array, column=0):
     return array.ctypes.data + column * array.strides[1], array.strides[0] // itemsize
 
 
-def _usable(array, dtype, columns=None):
+def _usable(array, dtype):
     """``array`` as ``dtype`` with strides in whole elements and unit column stride (a copy only if needed)."""
     array = np.asarray(array)
     if array.dtype != dtype:
@@ -497,8 +497,6 @@ class State:
                 values.ctypes.data, columns, strides.ctypes.data, n, self.totals.ctypes.data,
                 self.ranges.ctypes.data, self.ranges.shape[0], scratch.ctypes.data, flags.ctypes.data,
             )  # fmt: skip
-        keep = (time, segment, errors, body, vrp, applied, saturated, lyapunov, elevation)  # alive during the call
-        del keep
         if flag == 1:
             raise RuntimeError(f"more segment ranges than the {self.ranges.shape[0]} reserved")
         if flag:

@@ -51,9 +51,11 @@ def run(runs, scenarios=SCENARIOS, threads=None, backend="auto"):
     """Rows ``{"scenario", "law", "seed", <metrics>}`` of every scenario (with and without noise), law and seed
     ``0 .. runs - 1``."""
 
+    bases = {name: scenario.builtin(name) for name in scenarios}  # read and checked once, not per run
+
     def one(task):
         name, law, seed = task
-        case = scenario.builtin(name.removesuffix(NO_NOISE)).replace(law=law)
+        case = bases[name.removesuffix(NO_NOISE)].replace(law=law)
         if name.endswith(NO_NOISE):
             case = case.replace(noise=scenario.MeasurementNoise(0.0, 0.0))
         traj = simulate.simulate(case, seed=seed, backend=backend)
@@ -63,7 +65,7 @@ def run(runs, scenarios=SCENARIOS, threads=None, backend="auto"):
         return row
 
     def noisy(name):
-        noise = scenario.builtin(name).noise
+        noise = bases[name].noise
         return noise.position_std > 0.0 or noise.attitude_std > 0.0
 
     # A scenario without measurement noise (mss-remus100, as MSS runs it) has no noise-free twin to add.

@@ -354,7 +354,7 @@ def simulate_with(runner, scenario, seed=0, progress=False, keep_every=1):
     keep_every = _keep_every(keep_every)
     if keep_every > 1 and not accumulates(keep_every):
         traj = simulate_with(runner, scenario, seed, progress, 1)
-        return traj.decimated(keep_every, metrics.every_period(metrics.metrics(traj)))
+        return traj.decimated(keep_every)  # its metrics over every period, computed from the full record
     recording = Recording(runner, scenario, keep_every)
     accumulator = metrics.Accumulator.for_run(scenario) if keep_every > 1 else None
     bar = _progress_bar(scenario.steps, scenario.name) if progress else None

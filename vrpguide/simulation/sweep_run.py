@@ -194,10 +194,14 @@ def factor_units(spec):
             units[factor.name] = "deg"
         elif field.endswith("_scale"):
             units[factor.name] = "1"
-        elif field in ("speed", "particle_speed", "vertical", "speed_std") or field.startswith("initial.u"):
+        elif field in ("speed", "particle_speed", "vertical", "speed_std") or factor.name in (
+            "initial.u",
+            "initial.v",
+            "initial.w",
+        ):
             units[factor.name] = "m/s"
         elif field.endswith("_offset") or field.startswith("vrp_") or field in ("x", "y", "z", "acceptance_radius"):
             units[factor.name] = "m"
-        elif field in ("direction", "phi", "theta", "psi", "direction_std", "attitude_std"):
+        elif field in factor_names.ANGLES:
             units[factor.name] = "rad"
     return units
