@@ -116,6 +116,7 @@ from matplotlib.path import Path
 from matplotlib.transforms import Affine2D
 
 from vrpguide import validation
+from vrpguide.loop import closed_loop
 
 DEFAULT_STEP = 0.05  # RK4 step h (s)
 MAX_STEP = 1.0  # largest RK4 step accepted (s)
@@ -394,14 +395,8 @@ def rk4_step_function(vehicle: ManoeuvreVehicle) -> ca.Function:
     h = ca.MX.sym("h")
     current = ca.DM.zeros(vehicle.xdot.size1_in(2))
 
-    def rate(state):
-        return vehicle.xdot(state, ui, current)[0]
-
-    k1 = rate(x)
-    k2 = rate(x + h / 2 * k1)
-    k3 = rate(x + h / 2 * k2)
-    k4 = rate(x + h * k3)
-    step = ca.Function("rk4", [x, ui, h], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)], ["x", "ui", "h"], ["x_next"])
+    x_next = closed_loop.rk4_step(lambda state: vehicle.xdot(state, ui, current)[0], x, h)
+    step = ca.Function("rk4", [x, ui, h], [x_next], ["x", "ui", "h"], ["x_next"])
     return _expanded(step)
 
 

@@ -209,11 +209,6 @@ def turns_more_than_once(angles_deg):
     return bool(len(angles_deg)) and float(np.ptp(angles_deg)) > 360.0
 
 
-def reference_turns(traj):
-    """The path azimuth ``chi_p`` of ``traj``, unwrapped (deg)."""
-    return _unwrapped_degrees(traj.path_angles[:, 0])
-
-
 def _on_branch_of(reference, angles):
     """``angles`` (deg) moved by whole turns, sample by sample, to within 180 deg of ``reference`` (deg): a course
     drawn beside the yaw shows their difference (the crab angle), whichever way each was unwrapped."""
@@ -266,14 +261,6 @@ def _zoom_windows(traj, curved=False):
     peak (at most 40 s after it); on a curved path instead of the switch, 2.5 s on either side of the largest
     settled cross-track error ``|y_e|`` (the horizontal views show it; an along-track error lies along the path).
     """
-    if curved and traj.steps >= 2:
-        windows = _zoom_windows(traj)[:1]
-        settled = metrics.settled_mask(traj)
-        if settled.any():
-            size = np.where(settled, np.abs(traj.errors[:, 1]), -1.0)
-            peak, half = int(np.argmax(size)), int(round(2.5 / traj.step))
-            windows.append(("largest settled |y_e|", max(0, peak - half), min(traj.steps, peak + half + 1)))
-        return windows
     if traj.steps < 2:
         return []
     size = np.linalg.norm(traj.errors, axis=1)
@@ -281,6 +268,13 @@ def _zoom_windows(traj, curved=False):
     below = np.flatnonzero(size < max(metrics.THRESHOLD, 0.1 * size[0]))
     stop = int(below[0]) if below.size else traj.steps
     windows = [("start", 0, min(traj.steps, max(samples[0], min(samples[1], stop + 1))))]
+    if curved:
+        settled = metrics.settled_mask(traj)
+        if settled.any():
+            cross = np.where(settled, np.abs(traj.errors[:, 1]), -1.0)
+            peak, half = int(np.argmax(cross)), int(round(2.5 / traj.step))
+            windows.append(("largest settled |y_e|", max(0, peak - half), min(traj.steps, peak + half + 1)))
+        return windows
     events = metrics.event_indices(traj)
     ranges = list(zip(events[1:], [*events[2:], traj.steps]))
     if ranges:
@@ -548,9 +542,10 @@ def pitch_yaw(traj):
     top.legend(loc="best", fontsize=8)
     psi = _unwrapped_degrees(traj.column("psi"))
     reference = _unwrapped_degrees(traj.path_angles[:, 0])
+    relative = turns_more_than_once(reference)
+    span = float(np.ptp(reference)) if relative else 0.0
     course = _unwrapped_degrees(chi)
     course, reference = _on_branch_of(psi, course), _on_branch_of(psi, reference)  # the same branch for all three
-    relative = turns_more_than_once(reference)
     if relative:  # a helix: the angles grow by turns; their differences (the crab angles) are what can be read
         psi, course, reference = psi - reference, course - reference, np.zeros_like(reference)
     _series(bottom, traj.time, psi, color=BLUE, linewidth=0.9, label=r"yaw $\psi$" + (r" $-\ \chi_p$" * relative))
@@ -567,7 +562,7 @@ def pitch_yaw(traj):
     top.set_title("pitch against flight path and path elevation", fontsize=9)
     title = "yaw against course and path azimuth (their difference: the crab angle)"
     if relative:
-        title = f"yaw and course relative to the path azimuth, which turns {np.ptp(reference_turns(traj)):.0f} deg"
+        title = f"yaw and course relative to the path azimuth, which turns {span:.0f} deg"
     bottom.set_title(title, fontsize=9)
     note = "\n(ZYX angles of the quaternion, |theta| <= 90 deg: past the vertical psi and phi turn 180 deg)"
     figure.suptitle(f"{traj.scenario}: attitude, course and path angles{note if _quaternion(traj) else ''}",

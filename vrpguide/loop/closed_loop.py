@@ -250,7 +250,7 @@ def step_function(
     curved = structure == curves.CURVES
     if not vrp_law and (quaternion or curved):
         raise ValueError(f"the {law} law runs on straight legs with Euler angles only; use a VRP law ({VRP_LAWS})")
-    options = {} if not (quaternion or curved) else {"attitude": attitude, "structure": structure}
+    options = {"attitude": attitude, "structure": structure}
     if vrp_law:
         pilot = autopilot.autopilot_function(
             vehicle, parameters, handy_method, sideslip_compensation=compensated, **options

@@ -43,8 +43,9 @@ def rate_limits_field(vehicle) -> Field:
     )
 
 
+@functools.cache
 def parameter_layout(vehicle):
-    """The fields of ``p`` for ``vehicle``."""
+    """The fields of ``p`` for ``vehicle`` (built once per vehicle)."""
     return Layout(
         f"{vehicle.name} parameters",
         (
