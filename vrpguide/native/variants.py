@@ -29,7 +29,6 @@ Exported names: ``vrpguide_<vehicle>[_<law>]_<suffix>_guidance``, ``_autopilot``
 import dataclasses
 import functools
 import sys
-import tempfile
 import threading
 
 from vrpguide import kinematics, vehicles
@@ -220,35 +219,27 @@ class _Outcome:
 _LOCK = threading.Lock()
 
 
-def _load(variant, path, fused):
+def _build_and_load(variant, compiler, title, fused):
+    """The variant's library from the cache, else built (privately when the cache is unusable), with its driver."""
     names = list(functions(variant))
-    if variant.structure == curves.CURVES:
-        library = compiled.load(path, names, fused=fused)
-        driver = curve_driver.CurveDriver(library._cdll, variant.prefix, library.provenance())
-    else:
-        library = compiled.load(path, names, variant.prefix, fused)
-        driver = library.driver
+    curved = variant.structure == curves.CURVES
+    library = compiled.build_and_load(
+        sources(variant), names, None if curved else variant.prefix, title, compiler, fused
+    )
+    driver = curve_driver.CurveDriver(library._cdll, variant.prefix, library.provenance()) if curved else library.driver
     return VariantLibrary(variant, library, driver)
 
 
 @functools.cache
 def _outcome(variant, fused):
-    compiler = compiled.find_compiler()
+    compiler, reason = compiled._compiler_search()
     if compiler is None:
-        return _Outcome(None, "no C compiler found (CC is not set and neither cc nor gcc is on PATH)")
+        return _Outcome(None, reason)
     title = variant.title + (" (fused)" if fused else "")
     try:
-        try:
-            path = compiled.build(sources(variant), None, compiler, title, fused=fused)
-            return _Outcome(_load(variant, path, fused), None)
-        except compiled.CacheError as error:
-            compiled._notice(f"{error}; building in a private temporary folder instead")
-        with tempfile.TemporaryDirectory(prefix="vrpguide-") as private:
-            path = compiled.build(sources(variant), private, compiler, title, keep=False, fused=fused)
-            return _Outcome(_load(variant, path, fused), None)
-    except (compiled.BuildError, compiled.LibraryError, OSError) as error:
-        lines = [line for line in str(error).splitlines() if line.strip()]
-        return _Outcome(None, f"building {title} failed ({lines[-1][:300] if lines else error})")
+        return _Outcome(_build_and_load(variant, compiler, title, fused), None)
+    except (compiled.BuildError, compiled.CacheError, compiled.LibraryError, OSError) as error:
+        return _Outcome(None, f"building {title} failed ({compiled._first_line(error)})")
 
 
 def library(variant, announce=True, fused=False):
