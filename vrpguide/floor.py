@@ -264,8 +264,8 @@ def operation_costs(repeats: int = 7, seconds: float = 0.002, between=None) -> d
     round (to interleave the measurement the floor is compared with).  Raises
     :class:`vrpguide.native.compiled.BuildError` without a C compiler.
     """
-    library = ctypes.CDLL(str(compiled.build(_kernel_source())))
-    kernel = library.vrpguide_floor_kernel
+    library = compiled.build_and_load(_kernel_source(), [], title="the floor kernels")  # verified, as every library
+    kernel = library._cdll.vrpguide_floor_kernel
     kernel.restype = ctypes.c_double
     kernel.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_longlong]
     rounds = {}

@@ -52,9 +52,10 @@ def guarded(name, text):
     return f"#ifndef {guard}\n#define {guard}\n\n{text.rstrip()}\n\n#endif /* {guard} */\n"
 
 
-def casadi_source(functions, stem):
-    """``{stem.c: text, stem.h: text}`` of CasADi's code generator for ``functions`` (no preamble)."""
-    generator = ca.CodeGenerator(stem, {"with_header": True})
+def casadi_source(functions, stem, options=None):
+    """``{stem.c: text, stem.h: text}`` of CasADi's code generator for ``functions`` (no preamble); ``options``:
+    more of the generator's options (e.g. ``casadi_real``)."""
+    generator = ca.CodeGenerator(stem, {"with_header": True, **(options or {})})
     for function in functions:
         generator.add(function)
     with tempfile.TemporaryDirectory() as directory:

@@ -55,7 +55,6 @@ import importlib.resources
 import os
 import pathlib
 import re
-import tempfile
 
 import casadi as ca
 import numpy as np
@@ -63,6 +62,7 @@ import numpy as np
 from vrpguide import kinematics, status, vehicles
 from vrpguide.guidance import mission, path, vrp
 from vrpguide.loop import autopilot, settings
+from vrpguide.native import c_source
 
 PRECISIONS = ("double", "float")
 PREFIX = "VRPGUIDE"
@@ -192,22 +192,12 @@ def _preamble(vehicle, precision, source, summary):
         "/* vrpguide generated code: do not edit.",
         f" * Source: {source}",
         f" * Regenerate: vrpguide export-c DIR --vehicle {vehicle.name} --precision {precision}",
-        f" * vrpguide {_version()}, CasADi {ca.__version__}; vehicle {vehicle.name} ({vehicle.title}), {precision}",
+        f" * vrpguide {c_source._version()}, CasADi {ca.__version__}; "
+        f"vehicle {vehicle.name} ({vehicle.title}), {precision}",
         " *",
     ]
     lines += [f" * {line}".rstrip() for line in summary.replace("*/", "* /").splitlines()]
     return "\n".join(lines + [" */", ""])
-
-
-def _version():
-    from vrpguide import __version__
-
-    return __version__
-
-
-def _guarded(name, text):
-    guard = re.sub(r"\W", "_", name).upper()
-    return f"#ifndef {guard}\n#define {guard}\n\n{text.rstrip()}\n\n#endif /* {guard} */\n"
 
 
 def _replace_once(text, old, new, where):
@@ -226,18 +216,13 @@ UNUSED_PARAMETERS_PRAGMA = (
 
 def _casadi_text(functions, precision):
     options = {
-        "with_header": True,
         "casadi_real": precision,
         "casadi_int": "int32_t",
         "infinity": "((casadi_real)INFINITY)",
         "nan": "((casadi_real)NAN)",
     }
-    generator = ca.CodeGenerator(STEM, options)
-    for function in functions:
-        generator.add(function)
-    with tempfile.TemporaryDirectory() as directory:
-        generator.generate(directory + "/")
-        return [(pathlib.Path(directory) / f"{STEM}.{suffix}").read_text(encoding="utf-8") for suffix in ("c", "h")]
+    text = c_source.casadi_source(functions, STEM, options)
+    return [text[f"{STEM}.c"], text[f"{STEM}.h"]]
 
 
 def work_sizes(header_text):
@@ -264,7 +249,7 @@ def autopilot_source(vehicle, precision):
     summary = "\n".join(f"{f.name()}: {_signature(f)}" for f in functions)
     summary += "\nOne sampling period of the autopilot, the start of a mission, the checks of p and of a leg."
     head = _preamble(vehicle, precision, "vrpguide/loop/autopilot.py, vrpguide/native/firmware.py", summary)
-    return {f"{STEM}.c": head + c_text, f"{STEM}.h": head + _guarded(f"{STEM}.h", h_text)}
+    return {f"{STEM}.c": head + c_text, f"{STEM}.h": head + c_source.guarded(f"{STEM}.h", h_text)}
 
 
 def _signature(function):
@@ -402,7 +387,7 @@ def layout_header(vehicle, precision, sizes):
     if precision == "float":
         text = float_source(text)
     head = _preamble(vehicle, precision, "vrpguide/layouts.py, vrpguide/native/firmware.py", summary)
-    return {"vrpguide_layout.h": head + _guarded("vrpguide_layout.h", text)}
+    return {"vrpguide_layout.h": head + c_source.guarded("vrpguide_layout.h", text)}
 
 
 def default_parameters(vehicle):
@@ -526,7 +511,7 @@ def readme(vehicle, precision):
             "VEHICLE": vehicle.name,
             "TITLE": vehicle.title,
             "PRECISION": precision,
-            "VERSION": _version(),
+            "VERSION": c_source._version(),
             "CASADI": ca.__version__,
             "RADIUS": repr(DEFAULT_ACCEPTANCE_RADIUS),
             "EXAMPLE": example_source(vehicle, precision).rstrip(),

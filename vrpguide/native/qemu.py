@@ -17,18 +17,21 @@ functions drive it:
 Instruction counts come from QEMU's ``-icount shift=7`` (the virtual clock
 advances 2^7 ns per guest instruction) read through a 25 MHz CMSDK timer: exact,
 checked on every run against a step of known length (see the README).
-Only the standard library and numpy are used.
+Only the standard library, numpy and the host compiler search of :mod:`vrpguide.native.compiled` are used.
 """
 
 import os
 import pathlib
 import re
+import shlex
 import shutil
 import subprocess
 import tempfile
 from collections.abc import Sequence
 
 import numpy as np
+
+from vrpguide.native import compiled
 
 INSTALL_COMMAND = "sudo apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
 HARNESS_DIRECTORY = pathlib.Path(__file__).resolve().parent / "firmware" / "qemu"
@@ -371,14 +374,14 @@ def build_host_program(
 
     ``prelude`` as for :func:`build_firmware`. Returns the program, to pass to :func:`run_host_program`.
     """
-    compiler = shutil.which(os.environ.get("CC", "cc"))
+    compiler = compiled.find_compiler()  # $CC (which may carry arguments), else cc or gcc
     if compiler is None:
-        raise FirmwareError("no host C compiler found ($CC or cc)")
+        raise FirmwareError("no host C compiler found ($CC, cc or gcc)")
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     program = out_dir / "host_harness"
     sources = [HARNESS_DIRECTORY / "host_harness.c", *sources]
-    _run([compiler, *_c_flags(precision, include_dirs, prelude), *sources, "-lm", "-o", program])
+    _run([*shlex.split(compiler), *_c_flags(precision, include_dirs, prelude), *sources, "-lm", "-o", program])
     return program
 
 
