@@ -150,10 +150,12 @@ class Scenario:
                 f"law {self.law!r}: the {self.law} law follows straight legs with Euler angles; a curved path or "
                 f"quaternion attitude needs law one of {', '.join(closed_loop.VRP_LAWS)}"
             )
-        if self.structure == curves.CURVES and self.attitude == kinematics.EULER:
-            _check_euler_path(self.path)
         if self.structure == curves.CURVES:
-            _check_vertical_integral(self.path, self.settings)
+            steepest = _steepest_beyond_limit(self.path)
+            if steepest is not None and self.attitude == kinematics.EULER:
+                _refuse_euler_path(*steepest)
+            if steepest is not None:
+                _check_vertical_integral(self.settings, *steepest)
         if not isinstance(self.los, LosSettings):
             raise ValueError("los must be a vrpguide.loop.los_settings.LosSettings")
         self.los.check_for(self.vehicle)
@@ -260,21 +262,25 @@ class Scenario:
         )
 
 
-def _check_euler_path(route):
-    """Raise unless the curved path ``route`` stays within the Euler-angle pitch limit (eq. 2b: singular at 90 deg).
-
-    The steepest point of each piece is in closed form (:func:`vrpguide.guidance.curves.steepest_point`).
-    """
-    limit = closed_loop.EULER_PITCH_LIMIT
+def _steepest_beyond_limit(route):
+    """``(piece, arclength, elevation)`` of the first piece of the curved path ``route`` whose steepest point
+    (:func:`vrpguide.guidance.curves.steepest_point`, in closed form) reaches the Euler-angle pitch limit, or None."""
     for k, row in enumerate(route.design_pieces()):
         arclength, elevation = curves.steepest_point(row)
-        if abs(elevation) >= limit:
-            raise ValueError(
-                f"the path {'dives' if elevation < 0 else 'climbs'} at {math.degrees(abs(elevation)):.4g}"
-                f" deg (piece {k}, {arclength:.4g} m from its start): a vehicle following it pitches beyond "
-                f"{math.degrees(limit):.4g} deg, where the Euler-angle rates (eq. 2b) are singular; set [simulation] "
-                'attitude = "quaternion" (Scenario(attitude="quaternion"))'
-            )
+        if abs(elevation) >= closed_loop.EULER_PITCH_LIMIT:
+            return k, arclength, elevation
+    return None
+
+
+def _refuse_euler_path(piece, arclength, elevation):
+    """Raise: a curved path this steep makes the pitch pass the Euler-angle limit (eq. 2b: singular at 90 deg)."""
+    limit = closed_loop.EULER_PITCH_LIMIT
+    raise ValueError(
+        f"the path {'dives' if elevation < 0 else 'climbs'} at {math.degrees(abs(elevation)):.4g}"
+        f" deg (piece {piece}, {arclength:.4g} m from its start): a vehicle following it pitches beyond "
+        f"{math.degrees(limit):.4g} deg, where the Euler-angle rates (eq. 2b) are singular; set [simulation] "
+        'attitude = "quaternion" (Scenario(attitude="quaternion"))'
+    )
 
 
 def _check_euler_pitch(theta, vehicle):
@@ -298,25 +304,21 @@ def _check_euler_pitch(theta, vehicle):
     )
 
 
-def _check_vertical_integral(route, settings):
-    """Raise if the curved path ``route`` passes the vertical (within 1 deg) with cross- or vertical-track
-    integral action.
+def _check_vertical_integral(settings, piece, arclength, elevation):
+    """Raise if there is cross- or vertical-track integral action on a curved path that passes the vertical
+    (within 1 deg) at ``arclength`` of ``piece``.
 
     At a vertical tangent ``chi_p`` (eq. 8a) jumps by pi: the path frame turns 180 deg about the tangent,
     ``y_e`` and ``z_e`` change sign, and ``z_int[1:3]``, which does not, would then push the wrong way.
     """
     if settings.k_i[1] == 0 and settings.k_i[2] == 0:
         return
-    limit = closed_loop.EULER_PITCH_LIMIT
-    for k, row in enumerate(route.design_pieces()):
-        arclength, elevation = curves.steepest_point(row)
-        if abs(elevation) >= limit:
-            raise ValueError(
-                f"[guidance] k_i = {list(settings.k_i)}: the path passes the vertical (piece {k}, "
-                f"{arclength:.4g} m from its start, {math.degrees(abs(elevation)):.4g} deg), where its frame "
-                "turns 180 deg about the tangent (chi_p of eq. 8a jumps by pi) and the cross- and vertical-track "
-                "integrals would push the wrong way; k_i[1] and k_i[2] must be 0 on this path"
-            )
+    raise ValueError(
+        f"[guidance] k_i = {list(settings.k_i)}: the path passes the vertical (piece {piece}, "
+        f"{arclength:.4g} m from its start, {math.degrees(abs(elevation)):.4g} deg), where its frame "
+        "turns 180 deg about the tangent (chi_p of eq. 8a jumps by pi) and the cross- and vertical-track "
+        "integrals would push the wrong way; k_i[1] and k_i[2] must be 0 on this path"
+    )
 
 
 # --- TOML -----------------------------------------------------------------------
