@@ -317,10 +317,11 @@ def _sweep(args):
     if args.summary or args.summary_only:
         if not (out / "runs.parquet").is_file():
             raise ValueError(f"{out} holds no runs.parquet: run the sweep first")
-        summary_path = sweep_summary.write_summary(out)
-        figures = sweep_summary.write_summary_figures(out, format=args.format)
+        summary = sweep_summary.summarize(out)  # once, for the file, the figures and the report
+        summary_path = sweep_summary.write_summary(out, summary)
+        figures = sweep_summary.write_summary_figures(out, format=args.format, summary=summary)
         text += f"\nwrote {summary_path.name} and {len(figures)} figures to {out / 'figures'}"
-        report["summary"] = json.loads(summary_path.read_text())
+        report["summary"] = summary
     print(_dump(report) if args.json else text)
     return 0
 

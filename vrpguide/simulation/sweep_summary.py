@@ -228,10 +228,12 @@ def summarize(
     }
 
 
-def write_summary(out_dir, **options) -> pathlib.Path:
-    """Write :func:`summarize` to ``out_dir/summary.json``; returns its path."""
+def write_summary(out_dir, summary=None, **options) -> pathlib.Path:
+    """Write ``summary`` (default: :func:`summarize` with ``options``) to ``out_dir/summary.json``; returns its
+    path."""
     path = pathlib.Path(out_dir) / "summary.json"
-    path.write_text(json.dumps(summarize(out_dir, **options), indent=2) + "\n", encoding="utf-8")
+    summary = summarize(out_dir, **options) if summary is None else summary
+    path.write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     return path
 
 
@@ -425,11 +427,21 @@ def _envelope_figure(name, bands, path):
 
 
 def write_summary_figures(
-    out_dir, format: str = "png", *, statuses=None, folder: str = FIGURE_FOLDER, resamples: int = RESAMPLES
+    out_dir,
+    format: str = "png",
+    *,
+    statuses=None,
+    folder: str = FIGURE_FOLDER,
+    resamples: int = RESAMPLES,
+    summary=None,
 ) -> list:
-    """Write the summary figures into ``out_dir/folder``; returns their paths (see the module docstring)."""
+    """Write the summary figures into ``out_dir/folder``; returns their paths (see the module docstring).
+
+    ``summary``: the :func:`summarize` of the same folder and ``statuses`` when it is at hand (else computed).
+    """
     out, manifest, everything, runs, _ = _load(out_dir, statuses)
-    summary = summarize(out_dir, statuses=statuses, resamples=resamples)  # the numbers of summary.json
+    if summary is None:
+        summary = summarize(out_dir, statuses=statuses, resamples=resamples)  # the numbers of summary.json
     units = _units(everything.schema)
     target = out / folder
     target.mkdir(exist_ok=True)
