@@ -7,22 +7,19 @@ output folders are checked before any work starts.
 """
 
 import argparse
-import contextlib
 import dataclasses
 import json
 import math
 import os
 import pathlib
-import signal
 import sys
 import tempfile
 import threading
 import traceback
 
 INTERRUPTED = 130  # the exit status after SIGINT or SIGTERM (128 + SIGINT, as shells report Ctrl-C)
-INTERNAL_ERROR = (
-    3  # the exit status of a defect (an unexpected exception), apart from 1 (mission not complete), 2 (use)
-)
+# The exit status of a defect (an unexpected exception), apart from 1 (mission not complete) and 2 (use).
+INTERNAL_ERROR = 3
 BROKEN_PIPE = 141  # 128 + SIGPIPE: the output's reader went away
 FIGURE_FORMATS = ("png", "pdf", "svg")
 MANOEUVRES = ("turning-circle", "zigzag", "step")
@@ -127,29 +124,6 @@ def _write_atomically(path, text):
     os.umask(umask)
     os.chmod(partial, 0o666 & ~umask)  # the permissions of any other file written here (mkstemp makes it 0600)
     os.replace(partial, path)
-
-
-@contextlib.contextmanager
-def _signals_set(event):
-    """While the block runs (in the main thread), SIGINT and SIGTERM set ``event`` and are recorded, nothing more.
-
-    Yields the list of the names of the signals received.
-    """
-    received = []
-    if threading.current_thread() is not threading.main_thread():
-        yield received
-        return
-
-    def handler(number, frame):
-        received.append(signal.Signals(number).name)
-        event.set()
-
-    previous = {number: signal.signal(number, handler) for number in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield received
-    finally:
-        for number, action in previous.items():
-            signal.signal(number, action if action is not None else signal.SIG_DFL)
 
 
 def _require_compiled(case, backend, fused=False):
@@ -444,10 +418,11 @@ def _is_number(value):
 
 def _simulate_batch(case, args, out):
     """``simulate --runs N``: the batch; SIGINT or SIGTERM stops it, writes the finished runs and exits 130."""
+    from vrpguide import signals
     from vrpguide.simulation import batch, scenario
 
     stop = threading.Event()
-    with _signals_set(stop) as received:
+    with signals.setting(stop) as received:
         print(
             f"vrpguide: {args.runs} runs of {case.name} (Ctrl-C or SIGTERM stops them and keeps the finished runs)",
             file=sys.stderr,

@@ -102,6 +102,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
+from vrpguide import signals
 from vrpguide.simulation.designs import RESERVED_NAMES, SpecError, SweepSpec, design_points, load_spec, run_seed
 
 __all__ = [
@@ -807,19 +808,10 @@ class _DaskBackend:
 
 @contextlib.contextmanager
 def _stop_on_signals():
-    """An event set by SIGINT or SIGTERM while the block runs (handlers only in the main thread)."""
+    """An event set by SIGINT or SIGTERM while the block runs (:func:`vrpguide.signals.setting`)."""
     stop = threading.Event()
-    if threading.current_thread() is not threading.main_thread():
+    with signals.setting(stop):
         yield stop
-        return
-    previous = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
-    for number in previous:
-        signal.signal(number, lambda *_: stop.set())
-    try:
-        yield stop
-    finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
 
 
 def _cores():
