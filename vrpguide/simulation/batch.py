@@ -160,18 +160,10 @@ def simulate_batch(
             raise _Abandoned
         if not hasattr(local, "recording"):  # one per thread, its memory kept from run to run
             local.recording = simulate.Recording(runner, scenario, int(keep_every) if accumulate else 1)
-        start = time.perf_counter()
         if accumulate:  # every k-th row kept as the run goes, the metrics accumulated over every period
-            accumulator = metrics.Accumulator.for_run(scenario)
-            outcome = simulate.run_record(scenario, run_seed, local.recording, p=p, on_chunk=accumulator.feed)
-            wall = time.perf_counter() - start
-            kept = simulate.record_trajectory(
-                scenario, run_seed, local.recording, outcome, wall, accumulator=accumulator
-            )
+            kept = simulate.run_into(scenario, run_seed, local.recording, p=p)
             return metrics.metrics(kept), kept
-        outcome = simulate.run_record(scenario, run_seed, local.recording, p=p)
-        wall = time.perf_counter() - start
-        traj = simulate.record_trajectory(scenario, run_seed, local.recording, outcome, wall, trim=False)
+        traj = simulate.run_into(scenario, run_seed, local.recording, p=p, trim=False)
         values = metrics.metrics(traj)
         kept = traj.decimated(int(keep_every), metrics.every_period(values)) if keep_every else None
         return values, kept

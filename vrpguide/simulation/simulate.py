@@ -349,23 +349,34 @@ def _full_resolution_notice():
 
 def simulate_with(runner, scenario, seed=0, progress=False, keep_every=1):
     """:func:`simulate` with a given engine (one of :func:`engine`'s, or one wrapping it, e.g. to time it)."""
-    from vrpguide.simulation import metrics
 
     keep_every = _keep_every(keep_every)
     if keep_every > 1 and not accumulates(keep_every):
         traj = simulate_with(runner, scenario, seed, progress, 1)
         return traj.decimated(keep_every)  # its metrics over every period, computed from the full record
     recording = Recording(runner, scenario, keep_every)
-    accumulator = metrics.Accumulator.for_run(scenario) if keep_every > 1 else None
     bar = _progress_bar(scenario.steps, scenario.name) if progress else None
-    start = time.perf_counter()
     try:
-        outcome = run_record(scenario, seed, recording, bar, on_chunk=accumulator.feed if accumulator else None)
+        return run_into(scenario, seed, recording, bar)
     finally:
         if bar is not None:
             bar.close()
+
+
+def run_into(scenario, seed, recording, progress=None, p=None, trim=True):
+    """One run of ``scenario`` with ``seed`` into ``recording``; returns its :class:`Trajectory`.
+
+    With the recording's ``keep_every = k > 1`` every k-th row is kept as the run goes and the metrics over
+    every period are accumulated by the compiled kernel (:func:`accumulates` must hold).  ``wall_s`` is the
+    time of the run itself; ``trim`` as for :func:`record_trajectory`.
+    """
+    from vrpguide.simulation import metrics
+
+    accumulator = metrics.Accumulator.for_run(scenario) if recording.keep_every > 1 else None
+    start = time.perf_counter()
+    outcome = run_record(scenario, seed, recording, progress, p, on_chunk=accumulator.feed if accumulator else None)
     wall = time.perf_counter() - start
-    return record_trajectory(scenario, seed, recording, outcome, wall, accumulator=accumulator)
+    return record_trajectory(scenario, seed, recording, outcome, wall, trim=trim, accumulator=accumulator)
 
 
 def record_trajectory(scenario, seed, recording, outcome, wall, trim=True, accumulator=None):
