@@ -442,25 +442,27 @@ def make_trajectory(scenario, seed, workspace, steps, status, bad, final, inputs
     )  # fmt: skip
 
 
-def _trajectory(scenario, seed, *, states, log, legs, current, time_values, steps, status, bad, final, final_leg, wall,
-                last_log, missed, copy, provenance, reached=None, saturated=None, keep_every=1,
-                every_period_metrics=None):  # fmt: skip
+def _trajectory(scenario, seed, **record):
+    """The :class:`Trajectory` of a run's kept rows: :func:`committed_record`'s, or the variant's record of a curved
+    path or quaternion attitude (:func:`vrpguide.simulation.variant_run.trajectory`)."""
+    if not scenario.is_committed_structure:
+        from vrpguide.simulation import variant_run
+
+        return variant_run.trajectory(scenario, seed, **record)
+    return committed_record(scenario, seed, **record)
+
+
+def committed_record(scenario, seed, *, states, log, legs, current, time_values, steps, status, bad, final,
+                     final_leg, wall, last_log, missed, copy, provenance, reached=None, saturated=None, keep_every=1,
+                     every_period_metrics=None):  # fmt: skip
     """The :class:`Trajectory` of the kept rows ``states``, ``log``, ``legs``, ``current`` at ``time_values``.
 
     ``steps`` periods ran; ``last_log`` is the log row of the last one (None
     without one); ``missed`` the spheres missed over every period; ``reached``
     and ``saturated`` the loop's flags of the kept rows (computed from ``log``
-    when None).  ``copy`` copies the rows' columns, else the record views them.
+    when None).  ``copy`` copies the rows' columns, else the record views them.  The rows are in the
+    committed layout (Euler angles; :func:`vrpguide.simulation.variant_run.trajectory` converts a variant's).
     """
-    if not scenario.is_committed_structure:  # curved paths, quaternion attitude: the variant's record
-        from vrpguide.simulation import variant_run
-
-        return variant_run.trajectory(
-            scenario, seed, states=states, log=log, legs=legs, current=current, time_values=time_values,
-            steps=steps, status=status, bad=bad, final=final, final_leg=final_leg, wall=wall, last_log=last_log,
-            missed=missed, copy=copy, provenance=provenance, reached=reached, saturated=saturated,
-            keep_every=keep_every, every_period_metrics=every_period_metrics,
-        )  # fmt: skip
     own = np.array if copy else np.asarray
     vehicle = scenario.vehicle
     law = scenario.law

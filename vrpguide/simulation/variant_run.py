@@ -53,18 +53,6 @@ def quaternion_euler(quaternions):
     )
 
 
-class _CommittedView:
-    """The scenario as the committed record (``simulate._trajectory``) reads a committed-structure one."""
-
-    is_committed_structure = True
-
-    def __init__(self, scenario):
-        self._scenario = scenario
-
-    def __getattr__(self, name):
-        return getattr(self._scenario, name)
-
-
 def _euler_rows(vehicle, rows):
     """The vehicle states ``rows`` (quaternion layout) in the Euler-angle layout, and the quaternions."""
     layout = vehicle.layout(kinematics.QUATERNION)
@@ -132,7 +120,7 @@ def _pitch_detail(scenario, final, steps):
 def trajectory(scenario, seed, *, states, final, steps, status, final_leg, **record):
     """The :class:`~vrpguide.simulation.trajectory.Trajectory` of a variant run (see the module docstring).
 
-    The keywords are those of the committed record (``simulate._trajectory``,
+    The keywords are those of the committed record (``simulate.committed_record``,
     which :func:`vrpguide.simulation.simulate.record_trajectory` and
     :func:`vrpguide.simulation.simulate.make_trajectory` call): ``states`` the
     kept rows of the closed-loop state (the variant's layout), ``final`` the
@@ -148,8 +136,8 @@ def trajectory(scenario, seed, *, states, final, steps, status, final_leg, **rec
         states, quaternions = _to_euler(scenario, np.asarray(states))
         final_rows, final_quaternion = _to_euler(scenario, final_view[None, :])
         final_view = final_rows[0]
-    traj = simulate._trajectory(
-        _CommittedView(scenario), seed, states=states, final=final_view, steps=steps, status=status,
+    traj = simulate.committed_record(
+        scenario, seed, states=states, final=final_view, steps=steps, status=status,
         final_leg=final_leg, **record,
     )  # fmt: skip
     changes = {}
