@@ -248,30 +248,22 @@ def run_record(scenario, seed, recording, progress=None, p=None, on_chunk=None):
     steps = stream.steps
     while total < steps and status == statuses.RUNNING:
         stop = min(total + CHUNK, steps)
-        if every == 1:  # the loop writes the kept rows themselves
-            for rows in recording.kept.values():
-                rows.reserve(stop)
-            chunk = _run_chunk(runner, recording.kept, total, stop, stream, x, p, plant, waypoints, keep_going, leg,
-                               recording)  # fmt: skip
-            done = chunk.steps
-            good = done - 1 if chunk.status in FAULTS else done
-            log = recording.kept["log"].rows(total, total + done)
-            missed += int(np.count_nonzero(recording.kept["reached"].rows(total, total + good) == mission.PLANE_SWITCH))
-            if on_chunk is not None:
-                on_chunk(total, {name: rows.rows(total, total + good) for name, rows in recording.kept.items()}, good)
+        # Where the loop writes: the kept rows themselves, or (keep_every > 1) full-resolution chunk rows.
+        target, base = (recording.kept, total) if every == 1 else (recording.chunk, 0)
+        end = base + stop - total
+        for rows in target.values():
+            rows.reserve(end)
+        chunk = _run_chunk(runner, target, base, end, stream, x, p, plant, waypoints, keep_going, leg, recording)
+        done = chunk.steps
+        good = done - 1 if chunk.status in FAULTS else done
+        full = {name: rows.rows(base, base + good) for name, rows in target.items()}
+        log = target["log"].rows(base, base + done)
+        missed += int(np.count_nonzero(full["reached"] == mission.PLANE_SWITCH))
+        if on_chunk is not None:
+            on_chunk(total, full, good)
+        if every == 1:
             kept = total + good
-        else:  # full-resolution chunk rows, then every k-th row kept
-            for rows in recording.chunk.values():
-                rows.reserve(stop - total)
-            chunk = _run_chunk(runner, recording.chunk, 0, stop - total, stream, x, p, plant, waypoints, keep_going,
-                               leg, recording)  # fmt: skip
-            done = chunk.steps
-            good = done - 1 if chunk.status in FAULTS else done
-            full = {name: rows.rows(0, good) for name, rows in recording.chunk.items()}
-            log = recording.chunk["log"].rows(0, done)
-            missed += int(np.count_nonzero(full["reached"] == mission.PLANE_SWITCH))
-            if on_chunk is not None:
-                on_chunk(total, full, good)
+        else:  # every k-th row kept
             first = (-total) % every  # the chunk's first row with a step that is a multiple of keep_every
             count = len(range(first, good, every))
             if count:
@@ -279,7 +271,7 @@ def run_record(scenario, seed, recording, progress=None, p=None, on_chunk=None):
                     rows.reserve(kept + count)
                     rows.rows(kept, kept + count)[:] = full[name][first:good:every]
             kept += count
-            del full
+        del full  # no view may outlive the chunk: the next reserve remaps the rows
         if done:
             last_log = log[done - 1].copy()
         del log
