@@ -269,9 +269,7 @@ def smallest_signed_angle(angle):
     return shifted - 2 * math.pi * ca.floor(shifted / (2 * math.pi)) - math.pi
 
 
-def saturate(value, limit):
-    """``min(max(value, -limit), limit)`` (MSS ``sat.m``); a NaN or infinite ``value`` passes through."""
-    return saturation.clip(value, -limit, limit)
+saturate = saturation.symmetric  # MSS sat.m: min(max(value, -limit), limit), a NaN or infinite value passing
 
 
 def los_observer(angle, rate, command, gain, h) -> tuple[ca.SX, ca.SX]:

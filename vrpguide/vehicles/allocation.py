@@ -19,4 +19,4 @@ def inverse_gain(demand, gain, limit) -> tuple[ca.SX, ca.SX]:
 
 def saturate(value, limit) -> tuple[ca.SX, ca.SX]:
     """``value`` clipped to ``[-limit, limit]`` and a flag (1.0 when it was outside); NaN stays NaN (not a limit)."""
-    return saturation.clip(value, -limit, limit), ca.fabs(value) > limit
+    return saturation.symmetric(value, limit), ca.fabs(value) > limit

@@ -371,14 +371,9 @@ def mass_matrix_inverse(params=DEFAULT_PARAMETERS) -> ca.DM:
 
 
 # --- kinematics and current ---------------------------------------------------
-def _saturate(value, limit):
-    """MSS ``sat``: ``min(max(value, -limit), limit)``; a non-finite value passes unchanged (never a limit)."""
-    return saturation.clip(value, -limit, limit)
-
-
 def saturate_actuators(actuators, params=DEFAULT_PARAMETERS) -> ca.SX:
     """The actuator states ``[delta_r, delta_s, delta_bp, delta_bs, n]`` clipped to the limits (npsauv.m), 5 SX."""
-    return ca.vertcat(*[_saturate(actuators[k], limit) for k, limit in enumerate(params.actuator_limits)])
+    return ca.vertcat(*[saturation.symmetric(actuators[k], limit) for k, limit in enumerate(params.actuator_limits)])
 
 
 def current_velocity(current, psi) -> ca.SX:
@@ -433,7 +428,7 @@ def propeller(n_rpm, u, params=DEFAULT_PARAMETERS, plant=NOMINAL):
 
 def propeller_terms_of_state(x, params=DEFAULT_PARAMETERS):
     """``(Ct + 1, u + 1e-10)`` of the state ``x`` (17), the two quantities that bound MSS's domain (SX)."""
-    n_rpm = _saturate(x[PROPELLER_STATE], params.propeller_speed_max)
+    n_rpm = saturation.symmetric(x[PROPELLER_STATE], params.propeller_speed_max)
     _, advance, _, thrust_coefficient = _advance_terms(n_rpm, x[0], params)
     return thrust_coefficient + 1, advance
 
@@ -731,7 +726,7 @@ def _inverse_gain(demand, gain, gain_sign, limit):
     reachable = ca.fabs(demand) <= ca.fabs(gain) * limit
     safe_gain = ca.if_else(ca.logic_and(reachable, gain != 0), gain, 1.0)
     value = ca.if_else(reachable, demand / safe_gain, limit * ca.sign(demand) * gain_sign)
-    return _saturate(value, limit), ca.logic_not(reachable)
+    return saturation.symmetric(value, limit), ca.logic_not(reachable)
 
 
 def propeller_speed_for_surge_force(force, u, params=DEFAULT_PARAMETERS):
@@ -755,7 +750,7 @@ def propeller_speed_for_surge_force(force, u, params=DEFAULT_PARAMETERS):
     gain = p.propeller_advance_factor * u / (u + p.propeller_guard)
     n_max = p.propeller_speed_max / 60 * 2 * math.pi
     n_p, saturated = _inverse_gain(c, gain, ca.if_else(gain < 0, -1.0, 1.0), n_max)
-    return _saturate(n_p * 60 / (2 * math.pi), p.propeller_speed_max), saturated
+    return saturation.symmetric(n_p * 60 / (2 * math.pi), p.propeller_speed_max), saturated
 
 
 def zero_heave_bow_ratio(epsilon, params=DEFAULT_PARAMETERS):
@@ -781,7 +776,7 @@ def allocate(demand, measurement, params=DEFAULT_PARAMETERS) -> Allocation:
     nu = measurement[0:6]
     u = nu[0]
     u2 = u**2
-    n_measured = _saturate(measurement[PROPELLER_STATE], p.propeller_speed_max)
+    n_measured = saturation.symmetric(measurement[PROPELLER_STATE], p.propeller_speed_max)
     _, epsilon_measured, valid = propeller(n_measured, u, p)
     epsilon = ca.if_else(valid, epsilon_measured, 0.0)
     r3 = p.prime_scale(3)
@@ -806,8 +801,8 @@ def allocate(demand, measurement, params=DEFAULT_PARAMETERS) -> Allocation:
     delta_s_rest, stern_saturated = _inverse_gain(
         pitch_demand - 2 * u2 * bow_gain * delta_b_held, u2 * stern_gain, ca.sign(stern_gain), fin_max
     )
-    delta_s = _saturate(ca.if_else(zero_heave, delta_s_zero_heave, delta_s_rest), fin_max)
-    delta_b = _saturate(ca.if_else(zero_heave, -ratio * delta_s_zero_heave, delta_b_held), fin_max)
+    delta_s = saturation.symmetric(ca.if_else(zero_heave, delta_s_zero_heave, delta_s_rest), fin_max)
+    delta_b = saturation.symmetric(ca.if_else(zero_heave, -ratio * delta_s_zero_heave, delta_b_held), fin_max)
     stern_saturated = ca.if_else(zero_heave, 0.0, stern_saturated)
     bow_saturated = ca.logic_not(zero_heave)
 

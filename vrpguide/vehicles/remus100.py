@@ -318,11 +318,6 @@ def mass_matrix_inverse(params=DEFAULT_PARAMETERS):
 
 
 # --- forces -----------------------------------------------------------------
-def _saturate(value, limit):
-    """``value`` clipped to ``[-limit, limit]``; a non-finite value passes unchanged (NaN never acts as a limit)."""
-    return saturation.clip(value, -limit, limit)
-
-
 def current_velocity(current, psi):
     """BODY current velocity ``nu_c`` (6) from ``current = [V_c, beta_c, w_c]`` (m/s, rad, m/s).
 
@@ -503,9 +498,9 @@ def actuator_forces(ui, nu_r, speed_over_ground, params=DEFAULT_PARAMETERS, plan
     ``ui = [delta_r, delta_s, n]`` (rad, rad, rpm) is saturated first.  With the
     fin arm ``a`` (``x_r = x_s = -a``): ``M = a Z_s``, ``N = -a Y_r``.
     """
-    delta_r = _saturate(ui[0], params.fin_angle_max)
-    delta_s = _saturate(ui[1], params.fin_angle_max)
-    n_rps = _saturate(ui[2], params.propeller_speed_max) / 60
+    delta_r = saturation.symmetric(ui[0], params.fin_angle_max)
+    delta_s = saturation.symmetric(ui[1], params.fin_angle_max)
+    n_rps = saturation.symmetric(ui[2], params.propeller_speed_max) / 60
     thrust, torque = propeller_force(n_rps, speed_over_ground, params, plant)
     k_r, k_s = fin_gains(nu_r, params, plant)
     y_r = -k_r * delta_r

@@ -12,3 +12,8 @@ def clip(value, low, high):
     (``high = inf``: a lower bound only).
     """
     return ca.if_else(ca.fabs(value) < ca.inf, ca.fmin(ca.fmax(value, low), high), value)
+
+
+def symmetric(value, limit):
+    """``value`` clipped to ``[-limit, limit]`` (MSS ``sat``), a NaN or infinite ``value`` passing unchanged."""
+    return clip(value, -limit, limit)
