@@ -224,7 +224,13 @@ def _thread_speedup(runner, case, steps=20_000, loops=10, rounds=3):
     """The time loop alone on every core (``loops`` runs of ``steps`` periods per thread) over one thread."""
     threads = os.cpu_count() or 1
     inputs = simulate.exogenous_inputs(case, 0, steps)
-    arguments = (case.parameter_vector(), case.plant_vector(), np.ascontiguousarray(case.path.waypoints), True, 0)
+    arguments = (
+        case.parameter_vector(),
+        case.plant_vector(),
+        np.ascontiguousarray(case.path.waypoints),
+        case.path.finish == "continue",
+        0,
+    )
 
     def work():
         workspace = simulate.Workspace(runner, steps)
