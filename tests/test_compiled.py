@@ -129,14 +129,18 @@ def test_every_later_run_heals_a_damaged_default_library(filled_cache, tmp_path,
     shutil.copytree(filled_cache, cache)
     env = base_environment(VRPGUIDE_BUILD_DIR=str(cache))
     assert list(cache.glob("libvrpguide-*.so"))
+    changed = 0  # the libraries the damage changes (the small kernels are shorter than the truncation)
     for library in cache.glob("libvrpguide-*.so"):
-        library.write_bytes(library.read_bytes()[:40000] if damage == "truncated" else b"")
+        text = library.read_bytes()
+        library.write_bytes(text[:40000] if damage == "truncated" else b"")
+        changed += len(text) > (40000 if damage == "truncated" else 0)
+    assert changed >= 1
     for attempt in range(2):
         result = run_python(RUN, env)
         assert result.returncode == 0, result.stderr
         assert result.stdout.split()[1:] == ["40", "Driver"]  # 2 s of periods, compiled
         damaged = [line for line in notices(result.stderr) if "is damaged" in line]
-        assert len(damaged) == (1 if attempt == 0 else 0)
+        assert len(damaged) == (changed if attempt == 0 else 0)
 
 
 # --- no usable cache folder ---------------------------------------------------------------------------------
@@ -172,9 +176,10 @@ def test_without_a_home_folder_a_private_build_runs_and_the_working_directory_st
     result = run_python(code, env, cwd=cwd)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split()[1:] == ["40", "Driver"]  # 2 s of periods, compiled
-    lines = notices(result.stderr)
-    assert len(lines) == 2 and "no cache folder" in lines[0] and "private temporary folder" in lines[0]
-    assert "not kept" in lines[1]
+    lines = notices(result.stderr)  # for each library (the vehicle's, the run kernels'): no cache, a private build
+    assert len(lines) == 4
+    for reason, build in (lines[0:2], lines[2:4]):
+        assert "no cache folder" in reason and "private temporary folder" in reason and "not kept" in build
     assert list(cwd.iterdir()) == []  # never ./~/.cache or ./.cache
 
 
@@ -259,9 +264,9 @@ def test_the_first_compile_prints_one_notice_and_the_cached_run_none(tmp_path):
     command = [sys.executable, "-m", "vrpguide", "simulate", "paper-ideal", "--duration", "1", "--no-figures"]
     first = subprocess.run(command, capture_output=True, text=True, env=env, cwd=ROOT)
     assert first.returncode in (0, 1), first.stderr  # 1: a 1 s run does not complete its mission
-    lines = notices(first.stderr)  # one per library: the vehicle's, then the metrics kernel's
+    lines = notices(first.stderr)  # one per library: the vehicle's, then the run kernels' (inputs and metrics)
     assert len(lines) == 2 and lines[0].startswith("vrpguide: compiling the remus100 library") and "cached" in lines[0]
-    assert lines[1].startswith("vrpguide: compiling the metrics kernel") and "cached" in lines[1]
+    assert lines[1].startswith("vrpguide: compiling the run kernels") and "cached" in lines[1]
     second = subprocess.run(command, capture_output=True, text=True, env=env, cwd=ROOT)
     assert second.returncode in (0, 1) and notices(second.stderr) == []
 

@@ -133,11 +133,15 @@ def test_a_current_stream_in_pieces_is_its_series_bit_for_bit(model, steps, rng)
     np.testing.assert_array_equal(out, expected)
 
 
+@pytest.mark.parametrize("drawn_by", ["kernel", "numpy"])
 @pytest.mark.parametrize("name", ["paper-current", "mss-remus100", "npsauv-survey"])
-def test_the_inputs_of_a_run_in_pieces_are_its_whole_inputs_bit_for_bit(name, rng):
-    from vrpguide.simulation import inputs, scenario
+def test_the_inputs_of_a_run_in_pieces_are_its_whole_inputs_bit_for_bit(name, drawn_by, rng, monkeypatch):
+    from vrpguide.simulation import inputs, inputs_kernel, scenario
 
+    if drawn_by == "numpy":
+        monkeypatch.setattr(inputs_kernel, "kernel", lambda: None)
     case = scenario.builtin(name).replace(duration=700.0)
+    assert inputs.InputStream(case, 4).compiled == (drawn_by == "kernel")
     whole = inputs.exogenous_inputs(case, 4)
     # The whole-run order, written out: the position noise, then the attitude noise, from the noise stream.
     noise_stream, _ = (np.random.default_rng(s) for s in np.random.SeedSequence(4).spawn(2))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from vrpguide.loop import closed_loop
-from vrpguide.native import compiled
+from vrpguide.native import compiled, run_kernels
 from vrpguide.simulation import metrics, metrics_kernel, record, scenario, simulate
 
 requires_compiler = pytest.mark.skipif(compiled.find_compiler() is None, reason="no C compiler")
@@ -350,7 +350,7 @@ def test_the_metrics_kernel_is_built_once_for_many_threads_and_without_a_usable_
     result = subprocess.run([sys.executable, "-c", KERNEL_SCRIPT], env=env, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split() == ["8", "8", "1"]
-    assert result.stderr.count("compiling the metrics kernel") == 1, result.stderr
+    assert result.stderr.count("compiling the run kernels") == 1, result.stderr
     if cache == "unusable":
         assert "private temporary folder" in result.stderr
 
@@ -382,6 +382,7 @@ def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
 
     monkeypatch.setattr(compiled, "build", slow_build)
     metrics_kernel._kernel.cache_clear()
+    run_kernels._library.cache_clear()
     try:
         threads = [threading.Thread(target=metrics_kernel.kernel) for _ in range(4)]
         for thread in threads:
@@ -391,3 +392,4 @@ def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
         assert len(builds) == 1 and metrics_kernel.kernel() is None
     finally:
         metrics_kernel._kernel.cache_clear()  # the next caller builds (or finds) the real kernel
+        run_kernels._library.cache_clear()

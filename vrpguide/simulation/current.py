@@ -91,8 +91,14 @@ class FirstOrderRecursion:
         """``factor^(1..)`` of the current block: of its own length if it is the series' last, shorter one."""
         begin = self.position - self.offset
         if self.length is not None and begin + self.block > self.length:
-            return self.factor ** np.arange(1, self.length - begin + 1)
+            return self.last_block_powers()
         return self.powers
+
+    def last_block_powers(self):
+        """``factor^(1..)`` of the series' last block, shorter than the others (``length`` known, not a multiple
+        of the block)."""
+        begin = self.length - self.length % self.block
+        return self.factor ** np.arange(1, self.length - begin + 1)
 
     def _partial(self, inputs, out):
         """Part of one block, from ``offset``: the cumulative sum goes on from ``carry``."""
@@ -206,10 +212,7 @@ class _GaussMarkovStream(CurrentStream):
 class _MssProfileStream(CurrentStream):
     def __init__(self, model, steps, step, sources):
         self.sources = sources
-        self.parts = (
-            _ProfilePart(model.speed, model.speed_growth * model.speed, 800.0, 0.05, step, steps),
-            _ProfilePart(model.direction, model.direction + model.direction_turn, 500.0, 0.1, step, steps),
-        )
+        self.parts = mss_profile_parts(model, step, steps)
         self.vertical = model.vertical
         self.done = 0
 
@@ -247,6 +250,14 @@ class _ProfilePart:
             if self.recursion is None:
                 self.recursion = FirstOrderRecursion(self.a, self.last, self.steps - self.first)
             out[before:] = self.recursion.feed(self.constant + noise[before:])
+
+
+def mss_profile_parts(model, step, steps):
+    """The speed and direction channels of an :class:`MssCurrentProfile` over ``steps`` periods of ``step`` s."""
+    return (
+        _ProfilePart(model.speed, model.speed_growth * model.speed, 800.0, 0.05, step, steps),
+        _ProfilePart(model.direction, model.direction + model.direction_turn, 500.0, 0.1, step, steps),
+    )
 
 
 def _whole(stream, steps):

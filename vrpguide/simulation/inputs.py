@@ -18,6 +18,8 @@ limit; none for a noise-free run).  No loop runs per step: every piece is drawn
 and computed as arrays.
 """
 
+import copy
+
 import numpy as np
 
 from vrpguide.loop import closed_loop
@@ -46,39 +48,77 @@ class InputStream:
     float64 array or view); the pieces joined are :func:`exogenous_inputs`, bit
     for bit.  ``pieces=False`` draws every source in the whole-run order from
     one generator per stream (no copies advanced): then a single ``fill`` of all
-    ``steps`` rows is the only one allowed.
+    ``steps`` rows is the only one allowed.  The rows are drawn by the compiled
+    kernel (:mod:`~vrpguide.simulation.inputs_kernel`, the GIL released, the
+    same values) where it is available and knows the current model.
     """
 
     def __init__(self, scenario, seed, steps=None, pieces=True):
-        self.steps = scenario.steps if steps is None else int(steps)
-        self.pieces = pieces
-        self.done = 0
+        from vrpguide.simulation import inputs_kernel
+
+        noise = (scenario.noise.position_std, scenario.noise.attitude_std)
+        steps = scenario.steps if steps is None else int(steps)
+        self._begin(noise, scenario.current, steps, scenario.settings.step, seed, pieces, inputs_kernel.kernel())
+
+    @classmethod
+    def of(cls, noise, model, steps, step, seed, pieces=True, kernel=None):
+        """The stream of the noise standard deviations ``noise`` (position m, attitude rad) and the current
+        ``model`` over ``steps`` periods of ``step`` s; ``kernel`` from
+        :func:`~vrpguide.simulation.inputs_kernel.kernel` (None: drawn in NumPy)."""
+        stream = cls.__new__(cls)
+        stream._begin(noise, model, int(steps), step, seed, pieces, kernel)
+        return stream
+
+    def _begin(self, noise, model, steps, step, seed, pieces, kernel):
+        from vrpguide.simulation import inputs_kernel
+
+        self.steps, self.pieces, self.done = steps, pieces, 0
         layout = closed_loop.INPUT_LAYOUT
         noise_stream, current_stream = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
         self.noise = []  # (columns, standard deviation, generator at its first draw) of each drawn field
         self.silent = []  # the columns of the noise-free fields (zero)
+        self.current_columns = layout.slice("current")
+        compiled = kernel is not None and type(model) in inputs_kernel.KINDS
         drawn = 0
-        for field, std in zip(NOISE_FIELDS, (scenario.noise.position_std, scenario.noise.attitude_std)):
+        for field, std in zip(NOISE_FIELDS, noise):
             if std > 0:  # no draws for noise-free fields: the current stream is independent anyway
-                generator = current.skipped(noise_stream, drawn) if pieces and drawn else noise_stream
-                self.noise.append((layout.slice(field), std, generator))
-                drawn += 3 * self.steps
+                if compiled:  # a copy whose first draws the kernel drops
+                    self.noise.append((layout.slice(field), std, copy.deepcopy(noise_stream), drawn))
+                else:
+                    generator = current.skipped(noise_stream, drawn) if pieces and drawn else noise_stream
+                    self.noise.append((layout.slice(field), std, generator))
+                drawn += 3 * steps
             else:
                 self.silent.append(layout.slice(field))
-        self.current_columns = layout.slice("current")
-        model, h = scenario.current, scenario.settings.step
-        if pieces and hasattr(model, "stream"):
-            self.current = model.stream(self.steps, h, current_stream)
+        if compiled:
+            handle, draws = kernel
+            self.current = inputs_kernel.CompiledStream(
+                handle, draws, steps, self.noise, self.silent, self.current_columns, model, step, current_stream
+            )
+        elif pieces and getattr(model, "stream", None) is not None:
+            self.current = model.stream(steps, step, current_stream)
         else:
-            self.current = _WholeSeries(model, self.steps, h, current_stream)
+            self.current = _WholeSeries(model, steps, step, current_stream)
+        self.compiled = compiled
 
     def fill(self, out):
         """Write the next ``out.shape[0]`` rows of inputs into ``out``."""
+        from vrpguide.simulation import inputs_kernel
+
         count = out.shape[0]
+        if out.ndim != 2 or out.shape[1] != closed_loop.INPUT_LAYOUT.size:
+            raise ValueError(f"inputs are written into an (n, {closed_loop.INPUT_LAYOUT.size}) array, got {out.shape}")
         if self.done + count > self.steps:
             raise ValueError(f"the run has {self.steps} steps of inputs; {self.done} given, {count} more asked for")
         if not self.pieces and (self.done or count != self.steps):
             raise ValueError("an InputStream with pieces=False fills all of its steps at once")
+        if self.compiled:
+            target = out if inputs_kernel.fillable(out) else np.empty(out.shape)
+            self.current.fill(target)
+            if target is not out:
+                out[:] = target
+            self.done += count
+            return out
         for columns in self.silent:
             out[:, columns] = 0.0
         piece = count if not self.pieces else PIECE

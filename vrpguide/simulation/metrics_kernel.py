@@ -15,8 +15,8 @@ for runs that keep only every k-th row), it sums each chunk pairwise and adds
 the chunks' sums, so those metrics equal the whole run's to rounding
 (counts, maxima and times exactly).
 
-:func:`kernel` builds the kernel on first use (one small library, cached like
-the vehicles' libraries, always with the default IEEE flags) and returns None
+:func:`kernel` builds the kernel on first use (in the library of
+:mod:`vrpguide.native.run_kernels`, with the default IEEE flags) and returns None
 where no compiler works: :mod:`~vrpguide.simulation.metrics` then computes the
 same values in NumPy.
 """
@@ -387,24 +387,23 @@ EXPORT int vrpguide_metrics_feed(const double* settings, const void* const* colu
 )
 
 
-_KERNEL_LOCK = threading.Lock()  # one build, however many threads of a batch ask at once
+_KERNEL_LOCK = threading.Lock()  # one set-up, however many threads of a batch ask at once
 
 
 def kernel():
     """The loaded kernel (``ctypes.CDLL``), or None where no compiler can build it (quietly: the NumPy code of
-    :func:`vrpguide.simulation.metrics.reference_metrics` gives the same values).  A cache folder that cannot
-    be used gives a private build, as for the vehicles' libraries."""
+    :func:`vrpguide.simulation.metrics.reference_metrics` gives the same values).  Part of the library of
+    :mod:`vrpguide.native.run_kernels`."""
     with _KERNEL_LOCK:
         return _kernel()
 
 
 @functools.cache
 def _kernel():
-    from vrpguide.native import compiled
+    from vrpguide.native import run_kernels
 
-    try:
-        library = compiled.build_and_load({"vrpguide_metrics_kernel.c": SOURCE}, [], title="the metrics kernel")
-    except (compiled.BuildError, compiled.CacheError, compiled.LibraryError, OSError):
+    library = run_kernels.library()
+    if library is None:
         return None
     handle = library._cdll
     handle.vrpguide_metrics_ranges.restype = ctypes.c_longlong

@@ -12,9 +12,9 @@ assembles the record.  Where no C compiler exists the same step Function runs
 in the CasADi virtual machine (``backend="vm"``), with the Python twin of the
 mission manager, step for step like the compiled loop.
 
-Per-step inputs are drawn up front from the run's seed: the measurement noise
-and the current from two independent streams of ``SeedSequence(seed)``, so a
-seed gives the same run, bit for bit, whatever else runs beside it.
+Per-step inputs are drawn from the run's seed as the run goes: the measurement
+noise and the current from two independent streams of ``SeedSequence(seed)``,
+so a seed gives the same run, bit for bit, whatever else runs beside it.
 
 A run ends when the mission is complete, at the scenario's time limit, or at
 the first other status of :mod:`vrpguide.status` (diverged, invalid input, a
@@ -129,6 +129,30 @@ def mission_rows(scenario):
     return np.ascontiguousarray(route.waypoints, dtype=float)
 
 
+@dataclasses.dataclass(frozen=True)
+class RunArguments:
+    """What the time loop is handed for every run of a scenario, whatever its seed (read-only arrays).
+
+    ``parameters`` is :meth:`~vrpguide.simulation.scenario.Scenario.parameter_vector`, ``plant``
+    :meth:`~vrpguide.simulation.scenario.Scenario.plant_vector`, ``mission`` :func:`mission_rows` and
+    ``initial_state`` :meth:`~vrpguide.simulation.scenario.Scenario.initial_state`; a batch makes them once
+    (:func:`run_arguments`) instead of once per run.
+    """
+
+    parameters: np.ndarray
+    plant: np.ndarray
+    mission: np.ndarray
+    initial_state: np.ndarray
+
+
+def run_arguments(scenario):
+    """The :class:`RunArguments` of ``scenario``."""
+    arrays = (scenario.parameter_vector(), scenario.plant_vector(), mission_rows(scenario), scenario.initial_state())
+    for array in arrays:
+        array.flags.writeable = False
+    return RunArguments(*arrays)
+
+
 def run_periods(scenario, seed, workspace, progress=None, inputs=None, p=None):
     """Run ``scenario`` into ``workspace``; returns ``(steps, status, bad_index, final state, inputs, final leg)``."""
     inputs = exogenous_inputs(scenario, seed) if inputs is None else np.ascontiguousarray(inputs, dtype=float)
@@ -228,22 +252,21 @@ def _run_chunk(runner, rows, start, stop, stream, x, p, plant, waypoints, keep_g
     )
 
 
-def run_record(scenario, seed, recording, progress=None, p=None, on_chunk=None):
+def run_record(scenario, seed, recording, progress=None, arguments=None, on_chunk=None):
     """Run ``scenario`` with the inputs of ``seed`` into ``recording``, chunk by chunk; returns a :class:`RunOutcome`.
 
-    The inputs are drawn piece by piece (:class:`~vrpguide.simulation.inputs.InputStream`).
+    The inputs are drawn piece by piece (:class:`~vrpguide.simulation.inputs.InputStream`); ``arguments``
+    are the scenario's :class:`RunArguments` (made here when None).
     ``on_chunk(first_step, rows, count)`` (optional) sees each chunk's full-resolution rows
     (``{name: array}``; ``count`` rows, the faulty period's row left out) before they are decimated.
     """
     runner = recording.runner
     stream = inputs_module.InputStream(scenario, seed)
-    p = scenario.parameter_vector() if p is None else p
-    plant = scenario.plant_vector()
-    route = scenario.path
-    waypoints = mission_rows(scenario)
-    keep_going = route.finish == "continue"
+    arguments = run_arguments(scenario) if arguments is None else arguments
+    p, plant, waypoints = arguments.parameters, arguments.plant, arguments.mission
+    keep_going = scenario.path.finish == "continue"
     every = recording.keep_every
-    x, leg = scenario.initial_state(), 0
+    x, leg = arguments.initial_state, 0
     total, status, bad, kept, missed, last_log = 0, statuses.RUNNING, -1, 0, 0, None
     steps = stream.steps
     while total < steps and status == statuses.RUNNING:
@@ -355,18 +378,19 @@ def simulate_with(runner, scenario, seed=0, progress=False, keep_every=1):
             bar.close()
 
 
-def run_into(scenario, seed, recording, progress=None, p=None, trim=True):
+def run_into(scenario, seed, recording, progress=None, arguments=None, trim=True):
     """One run of ``scenario`` with ``seed`` into ``recording``; returns its :class:`Trajectory`.
 
     With the recording's ``keep_every = k > 1`` every k-th row is kept as the run goes and the metrics over
     every period are accumulated by the compiled kernel (:func:`accumulates` must hold).  ``wall_s`` is the
-    time of the run itself; ``trim`` as for :func:`record_trajectory`.
+    time of the run itself; ``arguments`` as for :func:`run_record`, ``trim`` as for :func:`record_trajectory`.
     """
     from vrpguide.simulation import metrics
 
     accumulator = metrics.Accumulator.for_run(scenario) if recording.keep_every > 1 else None
     start = time.perf_counter()
-    outcome = run_record(scenario, seed, recording, progress, p, on_chunk=accumulator.feed if accumulator else None)
+    on_chunk = accumulator.feed if accumulator else None
+    outcome = run_record(scenario, seed, recording, progress, arguments, on_chunk=on_chunk)
     wall = time.perf_counter() - start
     return record_trajectory(scenario, seed, recording, outcome, wall, trim=trim, accumulator=accumulator)
 
