@@ -393,3 +393,40 @@ def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
     finally:
         metrics_kernel._kernel.cache_clear()  # the next caller builds (or finds) the real kernel
         run_kernels._library.cache_clear()
+
+
+def test_the_memory_of_a_gone_record_is_written_by_the_next_run_and_a_kept_view_is_never_handed_out():
+    case = _short(duration=120.0)
+    first = simulate.simulate(case, seed=3)
+    expected = {name: np.array(array) for name, array in first.arrays().items()}
+    kept = first.state[::7]  # a view: its mapping must stay this view's
+    kept_values = np.array(kept)
+    before = record.SPARES.nbytes
+    del first
+    spare = record.SPARES.nbytes
+    assert spare > before  # every mapping but the viewed one is spare now
+    again = simulate.simulate(case, seed=3)  # into the spare memory
+    assert record.SPARES.nbytes < spare
+    for name, array in again.arrays().items():
+        np.testing.assert_array_equal(array, expected[name])
+    other = simulate.simulate(case, seed=4)
+    np.testing.assert_array_equal(kept, kept_values)  # never written by the later runs
+    assert not np.array_equal(other.state, again.state)
+
+
+def test_spare_mappings_stay_within_their_limit_and_refuse_memory_still_viewed():
+    import mmap
+
+    spares = record.SpareMappings(limit=3 * record.SPARE_SMALLEST)
+    memories = [mmap.mmap(-1, 2 * record.SPARE_SMALLEST) for _ in range(2)]
+    spares.give(memories[0])
+    spares.give(memories[1])  # beyond the limit: unmapped
+    assert spares.nbytes == 2 * record.SPARE_SMALLEST and memories[1].closed
+    viewed = mmap.mmap(-1, record.SPARE_SMALLEST)
+    view = np.frombuffer(viewed, np.uint8)
+    spares.give(viewed)  # still viewed: left alone, neither kept nor unmapped
+    assert spares.nbytes == 2 * record.SPARE_SMALLEST and not viewed.closed and view[0] == 0
+    assert spares.take(3 * record.SPARE_SMALLEST) is None
+    assert spares.take(record.SPARE_SMALLEST) is memories[0] and spares.nbytes == 0
+    spares.give(mmap.mmap(-1, record.SPARE_SMALLEST - 1))  # too small to keep
+    assert spares.nbytes == 0

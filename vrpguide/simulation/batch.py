@@ -151,7 +151,6 @@ def simulate_batch(
     )
     seeds = tuple(int(seed) + k for k in range(int(runs)))
     local = threading.local()
-    arguments = simulate.run_arguments(scenario)  # the same for every run
 
     accumulate = simulate.accumulates(int(keep_every)) if keep_every else False
 
@@ -161,9 +160,9 @@ def simulate_batch(
         if not hasattr(local, "recording"):  # one per thread, its memory kept from run to run
             local.recording = simulate.Recording(runner, scenario, int(keep_every) if accumulate else 1)
         if accumulate:  # every k-th row kept as the run goes, the metrics accumulated over every period
-            kept = simulate.run_into(scenario, run_seed, local.recording, arguments=arguments)
+            kept = simulate.run_into(scenario, run_seed, local.recording)
             return metrics.metrics(kept), kept
-        traj = simulate.run_into(scenario, run_seed, local.recording, arguments=arguments, trim=False)
+        traj = simulate.run_into(scenario, run_seed, local.recording, trim=False)
         values = metrics.metrics(traj)
         kept = traj.decimated(int(keep_every), metrics.every_period(values)) if keep_every else None
         return values, kept

@@ -10,9 +10,19 @@ limit.  Large mappings ask for transparent huge pages, which cut the cost of
 the first touch of fresh memory (its page faults) by about three here.  Where
 mappings cannot grow in place (no ``mremap``) a larger one is made and the rows
 are copied over.
+
+Even so, the first touch of fresh memory costs a run about a tenth of its time
+(2.6 ms for the 19 MB record of a 1400 s mission here), so the memory of a
+record nobody uses any more is written again by the next run:
+:data:`SPARES` keeps it when the last array viewing it goes (up to
+:data:`SPARE_LIMIT` bytes; the rest is unmapped), and a new row store takes
+the smallest spare mapping large enough before it maps fresh memory.  Rows
+are therefore not zero before they are written; nothing reads them before.
 """
 
 import mmap
+import threading
+import weakref
 
 import numpy as np
 
@@ -23,6 +33,60 @@ _ANONYMOUS = getattr(mmap, "MAP_ANONYMOUS", getattr(mmap, "MAP_ANON", None))
 
 
 _HUGE_PAGES = getattr(mmap, "MADV_HUGEPAGE", None)
+SPARE_LIMIT = 64 << 20  # bytes of released record memory kept for the next runs (three 1400 s records)
+SPARE_SMALLEST = 64 << 10  # bytes: smaller mappings are cheap to map afresh, never kept
+
+
+class SpareMappings:
+    """Mappings whose records are gone, kept for the next rows (at most ``limit`` bytes, thread-safe).
+
+    A record's memory is given back by a finalizer on the one buffer object that
+    NumPy holds for all of its arrays: when the last of them goes, the mapping is spare.  It is
+    kept while the spares stay within ``limit`` bytes, else unmapped.
+    """
+
+    def __init__(self, limit):
+        self.limit = int(limit)
+        self._free = []
+        self._lock = threading.RLock()  # reentrant: a finalizer may run while this thread holds it
+
+    @property
+    def nbytes(self):
+        """Bytes of the spare mappings."""
+        with self._lock:
+            return sum(len(memory) for memory in self._free)
+
+    def take(self, size):
+        """The smallest spare mapping of at least ``size`` bytes (no longer spare), or None."""
+        with self._lock:
+            fits = [memory for memory in self._free if len(memory) >= size]
+            if not fits:
+                return None
+            memory = min(fits, key=len)
+            self._free.remove(memory)
+            return memory
+
+    def give(self, memory):
+        """Keep ``memory`` for the next rows, or unmap it when the spares are full; memory that something
+        still views is left alone (never handed out twice)."""
+        try:
+            memory.resize(len(memory))  # refused while a buffer of it is exported
+        except (BufferError, OSError, SystemError, TypeError, ValueError):
+            return
+        with self._lock:
+            if len(memory) >= SPARE_SMALLEST and self.nbytes + len(memory) <= self.limit:
+                self._free.append(memory)
+                return
+        memory.close()
+
+    def lend(self, memory, array):
+        """Give ``memory`` back to the spares once ``array`` (a view of it) and every array over it are gone."""
+        while isinstance(array, np.ndarray):  # to the buffer that NumPy holds for all of them
+            array = array.base
+        weakref.finalize(array, self.give, memory).atexit = False
+
+
+SPARES = SpareMappings(SPARE_LIMIT)  # the process's spare record memory (a cache: it changes no result)
 
 
 def _mapping(size):
@@ -75,7 +139,8 @@ class Rows:
     def _resize(self, rows):
         size = max(rows * self.row_bytes, 1)
         if self._map is None:
-            self._map = _mapping(size)
+            self._map = SPARES.take(size) or _mapping(size)
+            rows = max(rows, len(self._map) // self.row_bytes)  # a larger spare: all of it usable
         else:
             try:
                 self._map.resize(size)  # mremap: no data moves
@@ -120,7 +185,9 @@ class Rows:
                 except (BufferError, OSError, SystemError, TypeError, ValueError):
                     pass  # held by a view, or no mremap: keep the memory as it is
             out = self._view(0, rows)
+            if trim:
+                SPARES.lend(self._map, out)
         if trim:
-            self._map, self.capacity = None, 0  # the array owns the memory now
+            self._map, self.capacity = None, 0  # the array owns the memory now (spare again once it goes)
         out.flags.writeable = writeable
         return out

@@ -44,6 +44,7 @@ reasons for its values.
 """
 
 import dataclasses
+import functools
 import importlib
 import importlib.resources
 import inspect
@@ -230,6 +231,14 @@ class Scenario:
     def plant_vector(self):
         """The plant parameters (the vehicle's ``plant_layout``) with this scenario's model scales."""
         return self.vehicle.plant_vector(**dict(self.model_scales))
+
+    @functools.cached_property
+    def run_arguments(self):
+        """The read-only arrays every run of this scenario hands the time loop, whatever its seed
+        (:class:`vrpguide.simulation.simulate.RunArguments`), made on first use."""
+        from vrpguide.simulation import simulate
+
+        return simulate.run_arguments(self)
 
     def initial_state(self):
         """The closed-loop state (:func:`vrpguide.loop.closed_loop.state_layout` of the law and attitude) at the

@@ -135,8 +135,8 @@ class RunArguments:
 
     ``parameters`` is :meth:`~vrpguide.simulation.scenario.Scenario.parameter_vector`, ``plant``
     :meth:`~vrpguide.simulation.scenario.Scenario.plant_vector`, ``mission`` :func:`mission_rows` and
-    ``initial_state`` :meth:`~vrpguide.simulation.scenario.Scenario.initial_state`; a batch makes them once
-    (:func:`run_arguments`) instead of once per run.
+    ``initial_state`` :meth:`~vrpguide.simulation.scenario.Scenario.initial_state`: made once per scenario
+    (:attr:`~vrpguide.simulation.scenario.Scenario.run_arguments`), not once per run.
     """
 
     parameters: np.ndarray
@@ -252,17 +252,17 @@ def _run_chunk(runner, rows, start, stop, stream, x, p, plant, waypoints, keep_g
     )
 
 
-def run_record(scenario, seed, recording, progress=None, arguments=None, on_chunk=None):
+def run_record(scenario, seed, recording, progress=None, on_chunk=None):
     """Run ``scenario`` with the inputs of ``seed`` into ``recording``, chunk by chunk; returns a :class:`RunOutcome`.
 
-    The inputs are drawn piece by piece (:class:`~vrpguide.simulation.inputs.InputStream`); ``arguments``
-    are the scenario's :class:`RunArguments` (made here when None).
+    The inputs are drawn piece by piece (:class:`~vrpguide.simulation.inputs.InputStream`); the other arrays
+    are the scenario's :attr:`~vrpguide.simulation.scenario.Scenario.run_arguments`.
     ``on_chunk(first_step, rows, count)`` (optional) sees each chunk's full-resolution rows
     (``{name: array}``; ``count`` rows, the faulty period's row left out) before they are decimated.
     """
     runner = recording.runner
     stream = inputs_module.InputStream(scenario, seed)
-    arguments = run_arguments(scenario) if arguments is None else arguments
+    arguments = scenario.run_arguments
     p, plant, waypoints = arguments.parameters, arguments.plant, arguments.mission
     keep_going = scenario.path.finish == "continue"
     every = recording.keep_every
@@ -378,19 +378,19 @@ def simulate_with(runner, scenario, seed=0, progress=False, keep_every=1):
             bar.close()
 
 
-def run_into(scenario, seed, recording, progress=None, arguments=None, trim=True):
+def run_into(scenario, seed, recording, progress=None, trim=True):
     """One run of ``scenario`` with ``seed`` into ``recording``; returns its :class:`Trajectory`.
 
     With the recording's ``keep_every = k > 1`` every k-th row is kept as the run goes and the metrics over
     every period are accumulated by the compiled kernel (:func:`accumulates` must hold).  ``wall_s`` is the
-    time of the run itself; ``arguments`` as for :func:`run_record`, ``trim`` as for :func:`record_trajectory`.
+    time of the run itself; ``trim`` as for :func:`record_trajectory`.
     """
     from vrpguide.simulation import metrics
 
     accumulator = metrics.Accumulator.for_run(scenario) if recording.keep_every > 1 else None
     start = time.perf_counter()
     on_chunk = accumulator.feed if accumulator else None
-    outcome = run_record(scenario, seed, recording, progress, arguments, on_chunk=on_chunk)
+    outcome = run_record(scenario, seed, recording, progress, on_chunk=on_chunk)
     wall = time.perf_counter() - start
     return record_trajectory(scenario, seed, recording, outcome, wall, trim=trim, accumulator=accumulator)
 
