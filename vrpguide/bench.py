@@ -23,7 +23,8 @@ Reported (keys of :func:`run`):
   same batch on one thread, the all-thread throughput over it, and the share
   ``s`` of a run that does not run in parallel, from Amdahl's law
   ``speedup = 1 / (s + (1 - s) / n)`` with ``n`` the threads
-  (``s = (n / speedup - 1) / (n - 1)``; 0 when the batch scales perfectly);
+  (``s = (n / speedup - 1) / (n - 1)``; 0 when the batch scales perfectly,
+  slightly negative when the measured speedup exceeds ``n`` by noise);
 * ``c_loop_thread_speedup``: the compiled time loop alone (no Python, no
   interpreter lock: 20,000 periods, 10 times per thread) on every core over
   one, measured alternately, best of three: what this machine's cores give
