@@ -13,9 +13,13 @@ run proceeds, so that their memory follows the run, not its time limit: each
 source of draws that the whole-run order puts after another (the attitude
 noise after every position draw, the current's second channel after its first)
 starts from a copy of its generator advanced past those draws, which are drawn
-and dropped when the stream is made (time, not memory, that grows with the
-limit; none for a noise-free run).  No loop runs per step: every piece is drawn
-and computed as arrays.
+and dropped (time, not memory, that grows with the limit; none for a
+noise-free run).  The compiled kernel of :mod:`~vrpguide.simulation.inputs_kernel`
+draws the rows with the GIL released, the same values bit for bit (NumPy's own
+normal draws, the recursions operation by operation), so the threads of a batch
+do not wait for each other's inputs; without it (no compiler, or a current
+model it does not know) every piece is drawn and computed as NumPy arrays,
+with no loop per step.
 """
 
 import copy
