@@ -1,6 +1,7 @@
 """The compiled inputs kernel against the NumPy definition of the inputs, bit for bit; its self-check failing."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ MODELS = {
     "gauss-markov": current.GaussMarkovCurrent(),
     "gauss-markov-short": current.GaussMarkovCurrent(time_constant=0.01),
     "gauss-markov-memoryless": current.GaussMarkovCurrent(time_constant=1e-5),  # factor exp(-5000) = 0
+    "gauss-markov-subnormal": current.GaussMarkovCurrent(time_constant=0.05 / 740),  # factor 4e-322: memoryless
     "mss": current.MssCurrentProfile(),
 }
 
@@ -72,8 +74,10 @@ def test_rows_the_kernel_cannot_write_in_place_get_the_same_values(kernel):
     wide = np.empty((300, 2 * WIDTH))
     stream.fill(wide[:, ::2])  # a column stride of two entries
     np.testing.assert_array_equal(np.vstack([fortran, wide[:, ::2]]), expected)
-    with pytest.raises(ValueError, match=r"\(n, 9\) array"):
+    with pytest.raises(ValueError, match=r"float64 \(n, 9\) array, got float64 \(1, 4\)"):
         stream.fill(np.empty((1, 4)))
+    with pytest.raises(ValueError, match=r"float64 \(n, 9\) array, got float32"):
+        stream.fill(np.empty((1, WIDTH), dtype=np.float32))
 
 
 def test_a_current_model_the_kernel_does_not_know_is_drawn_in_numpy(kernel):
@@ -111,3 +115,11 @@ def test_the_self_check_refuses_a_kernel_that_differs_from_numpy(kernel, broken)
     handle.vrpguide_inputs_fill.argtypes = inputs_kernel.FILL_ARGUMENTS
     assert inputs_kernel._agrees_with_numpy(handle, kernel[1]) is False
     assert inputs_kernel._agrees_with_numpy(kernel[0], kernel[1]) is True
+
+
+def test_a_recursion_factor_too_small_to_invert_is_memoryless_and_finite():
+    inputs = np.random.default_rng(2).normal(size=3000)
+    for factor in (math.exp(-740.0), 1e-250):  # subnormal, and normal but its inverse beyond 1e200
+        np.testing.assert_array_equal(current.first_order_recursion(factor, inputs, 0.3), inputs)
+    series = current.GaussMarkovCurrent(time_constant=0.05 / 740).series(3000, 0.05, np.random.default_rng(1))
+    assert np.all(np.isfinite(series))

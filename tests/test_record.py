@@ -417,16 +417,47 @@ def test_the_memory_of_a_gone_record_is_written_by_the_next_run_and_a_kept_view_
 def test_spare_mappings_stay_within_their_limit_and_refuse_memory_still_viewed():
     import mmap
 
-    spares = record.SpareMappings(limit=3 * record.SPARE_SMALLEST)
-    memories = [mmap.mmap(-1, 2 * record.SPARE_SMALLEST) for _ in range(2)]
-    spares.give(memories[0])
-    spares.give(memories[1])  # beyond the limit: unmapped
-    assert spares.nbytes == 2 * record.SPARE_SMALLEST and memories[1].closed
-    viewed = mmap.mmap(-1, record.SPARE_SMALLEST)
+    small = record.SPARE_SMALLEST
+    spares = record.SpareMappings(limit=3 * small)
+    memories = [mmap.mmap(-1, 2 * small) for _ in range(2)]
+    spares.give(memories[0], 8)
+    spares.give(memories[1], 8)  # beyond the limit: unmapped
+    assert spares.nbytes == 2 * small and memories[1].closed
+    viewed = mmap.mmap(-1, small)
     view = np.frombuffer(viewed, np.uint8)
-    spares.give(viewed)  # still viewed: left alone, neither kept nor unmapped
-    assert spares.nbytes == 2 * record.SPARE_SMALLEST and not viewed.closed and view[0] == 0
-    assert spares.take(3 * record.SPARE_SMALLEST) is None
-    assert spares.take(record.SPARE_SMALLEST) is memories[0] and spares.nbytes == 0
-    spares.give(mmap.mmap(-1, record.SPARE_SMALLEST - 1))  # too small to keep
+    spares.give(viewed, 8)  # still viewed: left alone, neither kept nor unmapped
+    assert spares.nbytes == 2 * small and not viewed.closed and view[0] == 0
+    assert spares.take(small // 4, 16) is None  # another width, more than twice the size asked for
+    assert spares.take(small // 4, 8) is None  # its own width, but more than four times the size asked for
+    assert spares.take(4 * small, 8) is memories[0] and spares.nbytes == 0  # its own width, shorter: grown by Rows
+    spares.give(mmap.mmap(-1, small - 1), 8)  # too small to keep
     assert spares.nbytes == 0
+
+
+def test_a_run_shorter_than_a_chunk_writes_its_arrays_into_the_memory_of_the_same_arrays_before(monkeypatch):
+    case = _short(duration=700.0)  # the mission ends before the time limit, a chunk is longer than the run
+    simulate.simulate(case, seed=1)  # its record gone at once: spare
+    fresh = []
+    making = record._mapping
+    monkeypatch.setattr(record, "_mapping", lambda size: fresh.append(size) or making(size))
+    taken = []
+    taking = record.SPARES.take
+    monkeypatch.setattr(record.SPARES, "take", lambda size, width: taken.append(width) or taking(size, width))
+    simulate.simulate(case, seed=1)
+    runner = simulate.engine(case.vehicle, "auto", case.law, **case.engine_options)
+    assert all(size < record.SPARE_SMALLEST for size in fresh), fresh  # only the small arrays mapped afresh
+    assert 8 * runner.log_size in taken and 8 * runner.state_size in taken
+
+
+def test_a_copied_or_unpickled_scenario_makes_its_own_read_only_run_arrays():
+    import copy
+    import pickle
+
+    case = _short(duration=10.0)
+    arrays = case.run_arguments
+    for other in (pickle.loads(pickle.dumps(case)), copy.deepcopy(case), copy.copy(case)):
+        assert "run_arguments" not in other.__dict__
+        made = other.run_arguments
+        assert made is not arrays and not any(array.flags.writeable for array in vars(made).values())
+        for name, array in vars(made).items():
+            np.testing.assert_array_equal(array, getattr(arrays, name))

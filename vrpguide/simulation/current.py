@@ -34,8 +34,12 @@ from vrpguide import validation
 BLOCK = 1024  # samples per vectorized block of the first-order recursions
 
 
+MEMORYLESS = 1e-200  # a recursion factor below this is taken as 0: factor y[k-1] is below 1e-200 of y
+
+
 def recursion_block(factor):
-    """Samples per block of :class:`FirstOrderRecursion` for ``factor`` in ``(0, 1]``: ``factor^-block < 1e100``."""
+    """Samples per block of :class:`FirstOrderRecursion` for ``factor`` in ``[1e-200, 1]``: ``factor^-block <
+    1e100``, or blocks of one sample (``factor^-1 <= 1e200``) for a factor below ``1e-100``."""
     return BLOCK if factor == 1.0 else max(1, min(BLOCK, int(100.0 / -math.log10(factor))))
 
 
@@ -45,9 +49,11 @@ class FirstOrderRecursion:
     Within a block of :func:`recursion_block` samples ``y[k] = factor^(k+1)
     (y[-1] + sum_j factor^-(j+1) inputs[j])``, with ``k`` and ``j`` counted
     from the block's start and ``y[-1]`` the last value of the previous block.
-    The block is short enough that ``factor^-block`` stays below ``1e100``, so a
-    small ``factor`` (a short time constant) neither overflows nor divides by
-    zero; ``factor = 0`` is the memoryless ``y = inputs``.  The blocks count from
+    The block is short enough that ``factor^-block`` stays below ``1e100`` (a
+    factor below ``1e-100``: blocks of one sample), so a small ``factor`` (a
+    short time constant) neither overflows nor divides by zero; ``factor = 0``
+    is the memoryless ``y = inputs``, and so is a factor below
+    :data:`MEMORYLESS` (its term is below ``1e-200`` of ``y``).  The blocks count from
     the first sample fed, whatever the pieces: the values are the same, bit for
     bit, however a series is cut (the cumulative sum within a block carries over
     a cut).  ``length``, the series' length when known, makes the last, shorter
@@ -59,6 +65,7 @@ class FirstOrderRecursion:
     def __init__(self, factor, initial, length=None):
         if not 0.0 <= factor <= 1.0:
             raise ValueError(f"factor must be in [0, 1], got {factor}")
+        factor = 0.0 if factor < MEMORYLESS else factor
         self.factor = factor
         self.previous = float(initial)  # y at the end of the last complete block
         self.block = recursion_block(factor) if factor > 0.0 else 1

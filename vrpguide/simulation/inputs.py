@@ -13,13 +13,12 @@ run proceeds, so that their memory follows the run, not its time limit: each
 source of draws that the whole-run order puts after another (the attitude
 noise after every position draw, the current's second channel after its first)
 starts from a copy of its generator advanced past those draws, which are drawn
-and dropped (time, not memory, that grows with the limit; none for a
-noise-free run).  The compiled kernel of :mod:`~vrpguide.simulation.inputs_kernel`
-draws the rows with the GIL released, the same values bit for bit (NumPy's own
-normal draws, the recursions operation by operation), so the threads of a batch
-do not wait for each other's inputs; without it (no compiler, or a current
-model it does not know) every piece is drawn and computed as NumPy arrays,
-with no loop per step.
+and dropped (time, not memory, that grows with the limit).  The compiled
+kernel of :mod:`~vrpguide.simulation.inputs_kernel` draws the rows with the GIL
+released, the same values bit for bit (NumPy's own normal draws, the
+recursions operation by operation), so the threads of a batch do not wait for
+each other's inputs; without it (no compiler, or a current model it does not
+know) every piece is drawn and computed as NumPy arrays, with no loop per step.
 """
 
 import copy
@@ -110,8 +109,10 @@ class InputStream:
         from vrpguide.simulation import inputs_kernel
 
         count = out.shape[0]
-        if out.ndim != 2 or out.shape[1] != closed_loop.INPUT_LAYOUT.size:
-            raise ValueError(f"inputs are written into an (n, {closed_loop.INPUT_LAYOUT.size}) array, got {out.shape}")
+        width = closed_loop.INPUT_LAYOUT.size
+        if not isinstance(out, np.ndarray) or out.ndim != 2 or out.shape[1] != width or out.dtype != np.float64:
+            got = f"{out.dtype} {out.shape}" if isinstance(out, np.ndarray) else type(out).__name__
+            raise ValueError(f"inputs are written into a float64 (n, {width}) array, got {got}")
         if self.done + count > self.steps:
             raise ValueError(f"the run has {self.steps} steps of inputs; {self.done} given, {count} more asked for")
         if not self.pieces and (self.done or count != self.steps):

@@ -217,9 +217,9 @@ def _numpy_draws():
 class CompiledStream:
     """The state of one run's inputs in the kernel: ``fill(out)`` writes the next rows (GIL released).
 
-    Built by :func:`stream` from the same generators and settings as
-    :class:`vrpguide.simulation.inputs.InputStream`; keeps the generators, the
-    powers and the state alive while the kernel uses them.
+    Made by :class:`vrpguide.simulation.inputs.InputStream` from its generators
+    and settings; keeps the generators, the powers and the state alive while
+    the kernel uses them (a stream in the kernel cannot be copied).
     """
 
     def __init__(self, handle, draws, steps, noise, silent, current_columns, model, step, current_generator):

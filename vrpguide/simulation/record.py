@@ -6,18 +6,20 @@ run views them (no copy).  The rows live in one anonymous private memory
 mapping per array: a page takes physical memory only once written, growing the
 mapping (``mremap``) moves no data, and trimming it to the rows used at the end
 returns the rest.  So a run's memory follows the periods it ran, not its time
-limit.  Large mappings ask for transparent huge pages, which cut the cost of
+limit (beside the spare memory below, bounded).  Large mappings ask for transparent huge pages, which cut the cost of
 the first touch of fresh memory (its page faults) by about three here.  Where
 mappings cannot grow in place (no ``mremap``) a larger one is made and the rows
 are copied over.
 
-Even so, the first touch of fresh memory costs a run about a tenth of its time
-(2.6 ms for the 19 MB record of a 1400 s mission here), so the memory of a
-record nobody uses any more is written again by the next run:
+Even so, the first touch of fresh memory cost a run a sixth of its time (4.5
+ms of the 27 ms of a 1400 s mission here, whose record is 19 MB), so the memory
+of a record nobody uses any more is written again by the next run:
 :data:`SPARES` keeps it when the last array viewing it goes (up to
-:data:`SPARE_LIMIT` bytes; the rest is unmapped), and a new row store takes
-the smallest spare mapping large enough before it maps fresh memory.  Rows
-are therefore not zero before they are written; nothing reads them before.
+:data:`SPARE_LIMIT` bytes; the rest is unmapped), and a new row store takes a
+spare mapping before it maps fresh memory: preferably one of rows of its own
+width (the same array of an earlier run), grown in place when it is shorter,
+else one of another width no more than twice the size asked for.  Rows are
+therefore not zero before they are written; nothing reads them before.
 """
 
 import mmap
@@ -54,36 +56,46 @@ class SpareMappings:
     def nbytes(self):
         """Bytes of the spare mappings."""
         with self._lock:
-            return sum(len(memory) for memory in self._free)
+            return sum(len(memory) for _, memory in self._free)
 
-    def take(self, size):
-        """The smallest spare mapping of at least ``size`` bytes (no longer spare), or None."""
+    def take(self, size, width):
+        """A spare mapping (no longer spare) for ``size`` bytes of rows of ``width`` bytes, or None.
+
+        Of the spares of rows of ``width`` bytes, the largest up to four times ``size`` (it may be shorter:
+        the caller grows it); else the smallest of another width between ``size`` and twice ``size``.
+        """
         with self._lock:
-            fits = [memory for memory in self._free if len(memory) >= size]
-            if not fits:
+            own = [entry for entry in self._free if entry[0] == width and len(entry[1]) <= 4 * size]
+            other = [entry for entry in self._free if size <= len(entry[1]) <= 2 * size]
+            if not own and not other:
                 return None
-            memory = min(fits, key=len)
-            self._free.remove(memory)
-            return memory
+            entry = max(own, key=lambda e: len(e[1])) if own else min(other, key=lambda e: len(e[1]))
+            self._free.remove(entry)
+            return entry[1]
 
-    def give(self, memory):
-        """Keep ``memory`` for the next rows, or unmap it when the spares are full; memory that something
-        still views is left alone (never handed out twice)."""
+    def give(self, memory, width):
+        """Keep ``memory`` (rows of ``width`` bytes) for the next rows, or unmap it when the spares are full;
+        memory that something still views is left alone (never handed out twice)."""
         try:
             memory.resize(len(memory))  # refused while a buffer of it is exported
         except (BufferError, OSError, SystemError, TypeError, ValueError):
             return
         with self._lock:
             if len(memory) >= SPARE_SMALLEST and self.nbytes + len(memory) <= self.limit:
-                self._free.append(memory)
+                self._free.append((width, memory))
                 return
         memory.close()
 
-    def lend(self, memory, array):
-        """Give ``memory`` back to the spares once ``array`` (a view of it) and every array over it are gone."""
-        while isinstance(array, np.ndarray):  # to the buffer that NumPy holds for all of them
+    def lend(self, memory, width, array):
+        """Give ``memory`` back to the spares once ``array`` (a view of it) and every array over it are gone.
+
+        The finalizer sits on the buffer object NumPy holds for all the arrays over ``memory`` (a memoryview);
+        where NumPy holds the mapping itself, nothing is lent (the mapping is unmapped when they go).
+        """
+        while isinstance(array, np.ndarray):
             array = array.base
-        weakref.finalize(array, self.give, memory).atexit = False
+        if isinstance(array, memoryview):
+            weakref.finalize(array, self.give, memory, width).atexit = False
 
 
 SPARES = SpareMappings(SPARE_LIMIT)  # the process's spare record memory (a cache: it changes no result)
@@ -128,7 +140,7 @@ class Rows:
 
     @property
     def nbytes(self):
-        """Bytes of memory reserved (pages never written take no physical memory)."""
+        """Bytes of memory reserved (pages never written take no physical memory; a spare's were written)."""
         return 0 if self._map is None else len(self._map)
 
     def reserve(self, rows):
@@ -139,7 +151,16 @@ class Rows:
     def _resize(self, rows):
         size = max(rows * self.row_bytes, 1)
         if self._map is None:
-            self._map = SPARES.take(size) or _mapping(size)
+            self._map = SPARES.take(size, self.row_bytes)
+            if self._map is not None and len(self._map) < size:
+                try:
+                    self._map.resize(size)  # a shorter spare grown: its written pages stay
+                    _prefer_huge_pages(self._map)
+                except (BufferError, OSError, SystemError, TypeError, ValueError):
+                    self._map.close()
+                    self._map = None
+            if self._map is None:
+                self._map = _mapping(size)
             rows = max(rows, len(self._map) // self.row_bytes)  # a larger spare: all of it usable
         else:
             try:
@@ -170,8 +191,9 @@ class Rows:
 
         ``trim`` returns the memory beyond them first (when no view holds it).
         Rows reserved later are not part of the array; with ``trim``, the
-        memory is then this array's alone, and the next :meth:`reserve` starts
-        a new mapping.
+        memory is then this array's alone (spare again once it and every array
+        over it are gone), and the next :meth:`reserve` takes a spare or a new
+        mapping.
         """
         if rows > self.capacity:
             raise ValueError(f"{rows} rows asked for, {self.capacity} reserved")
@@ -186,7 +208,7 @@ class Rows:
                     pass  # held by a view, or no mremap: keep the memory as it is
             out = self._view(0, rows)
             if trim:
-                SPARES.lend(self._map, out)
+                SPARES.lend(self._map, self.row_bytes, out)
         if trim:
             self._map, self.capacity = None, 0  # the array owns the memory now (spare again once it goes)
         out.flags.writeable = writeable

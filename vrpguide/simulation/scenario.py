@@ -235,10 +235,17 @@ class Scenario:
     @functools.cached_property
     def run_arguments(self):
         """The read-only arrays every run of this scenario hands the time loop, whatever its seed
-        (:class:`vrpguide.simulation.simulate.RunArguments`), made on first use."""
+        (:class:`vrpguide.simulation.simulate.RunArguments`), made on first use (and again after a copy or
+        a pickle, which leave them out)."""
         from vrpguide.simulation import simulate
 
         return simulate.run_arguments(self)
+
+    def __getstate__(self):
+        """The fields only: a copy or an unpickled scenario makes its own :attr:`run_arguments`."""
+        state = dict(self.__dict__)
+        state.pop("run_arguments", None)
+        return state
 
     def initial_state(self):
         """The closed-loop state (:func:`vrpguide.loop.closed_loop.state_layout` of the law and attitude) at the

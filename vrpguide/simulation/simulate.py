@@ -191,7 +191,8 @@ class Recording:
 
     Each array is a :class:`~vrpguide.simulation.record.Rows`, reserved chunk by
     chunk as the run proceeds, so its memory follows the periods run, not the
-    time limit.  With ``keep_every = k > 1`` every period still runs through
+    time limit (in memory of earlier records where there is spare, see
+    :mod:`~vrpguide.simulation.record`).  With ``keep_every = k > 1`` every period still runs through
     full-resolution chunk rows (reused from chunk to chunk) and only every k-th
     row is kept.  A thread may reuse one recording from run to run
     (:meth:`arrays` with ``trim=False``): its memory then stays reserved.
