@@ -1,7 +1,7 @@
 """The per-step inputs of a run (:mod:`vrpguide.simulation.inputs`) drawn in compiled code, bit for bit the same.
 
 A batch draws the inputs of every run; in NumPy their pieces held the GIL for
-about a twentieth of a run's time (small arrays, a Python loop over each
+about 7% of a run's time (small arrays, a Python loop over each
 recursion's blocks, the drawn-and-dropped draws that position a source), so
 threads stopped scaling.  This C kernel fills the input rows of a run with the
 GIL released (a ctypes call), with the same values:

@@ -6,10 +6,10 @@ run views them (no copy).  The rows live in one anonymous private memory
 mapping per array: a page takes physical memory only once written, growing the
 mapping (``mremap``) moves no data, and trimming it to the rows used at the end
 returns the rest.  So a run's memory follows the periods it ran, not its time
-limit (beside the spare memory below, bounded).  Large mappings ask for transparent huge pages, which cut the cost of
-the first touch of fresh memory (its page faults) by about three here.  Where
-mappings cannot grow in place (no ``mremap``) a larger one is made and the rows
-are copied over.
+limit (beside the bounded spare memory below).  Large mappings ask for
+transparent huge pages, which cut the cost of the first touch of fresh memory
+(its page faults) by about three here.  Where mappings cannot grow in place (no
+``mremap``) a larger one is made and the rows are copied over.
 
 Even so, the first touch of fresh memory cost a run a sixth of its time (4.5
 ms of the 27 ms of a 1400 s mission here, whose record is 19 MB), so the memory
@@ -42,9 +42,10 @@ SPARE_SMALLEST = 64 << 10  # bytes: smaller mappings are cheap to map afresh, ne
 class SpareMappings:
     """Mappings whose records are gone, kept for the next rows (at most ``limit`` bytes, thread-safe).
 
-    A record's memory is given back by a finalizer on the one buffer object that
-    NumPy holds for all of its arrays: when the last of them goes, the mapping is spare.  It is
-    kept while the spares stay within ``limit`` bytes, else unmapped.
+    A record's memory is given back by a finalizer on the one buffer object
+    that NumPy holds for all of its arrays: when the last of them goes, the
+    mapping is spare.  It is kept while the spares stay within ``limit`` bytes,
+    else unmapped.
     """
 
     def __init__(self, limit):
