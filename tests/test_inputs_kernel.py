@@ -1,5 +1,6 @@
 """The compiled inputs kernel against the NumPy definition of the inputs, bit for bit; its self-check failing."""
 
+import ctypes
 import dataclasses
 import math
 
@@ -111,7 +112,7 @@ def test_the_self_check_refuses_a_kernel_that_differs_from_numpy(kernel, broken)
     assert old in inputs_kernel.SOURCE
     library = compiled.build_and_load({"vrpguide_inputs_kernel.c": inputs_kernel.SOURCE.replace(old, new)}, [])
     handle = library._cdll
-    handle.vrpguide_inputs_fill.restype = None
+    handle.vrpguide_inputs_fill.restype = ctypes.c_longlong
     handle.vrpguide_inputs_fill.argtypes = inputs_kernel.FILL_ARGUMENTS
     assert inputs_kernel._agrees_with_numpy(handle, kernel[1]) is False
     assert inputs_kernel._agrees_with_numpy(kernel[0], kernel[1]) is True
@@ -123,3 +124,15 @@ def test_a_recursion_factor_too_small_to_invert_is_memoryless_and_finite():
         np.testing.assert_array_equal(current.first_order_recursion(factor, inputs, 0.3), inputs)
     series = current.GaussMarkovCurrent(time_constant=0.05 / 740).series(3000, 0.05, np.random.default_rng(1))
     assert np.all(np.isfinite(series))
+
+
+@pytest.mark.parametrize("drawn_by", ["kernel", "numpy"])
+def test_a_fill_says_whether_its_rows_are_finite(kernel, drawn_by):
+    handle = kernel if drawn_by == "kernel" else None
+    model = MODELS["gauss-markov"]
+    calm = inputs.InputStream.of((0.1, 0.01), model, 50, 0.05, seed=1, kernel=handle)
+    calm.fill(np.empty((50, WIDTH)))
+    assert calm.finite
+    wild = inputs.InputStream.of((1e308, 0.0), model, 50, 0.05, seed=1, kernel=handle)  # std * z overflows
+    out = wild.fill(np.empty((50, WIDTH)))
+    assert not np.isfinite(out).all() and not wild.finite

@@ -19,8 +19,10 @@ Reported (keys of :func:`run`):
   time over it (what the run adds to the C loop: its inputs, the record);
 * ``batch_runs``, ``batch_wall_s``, ``batch_runs_per_s``: ``mss-remus100`` to
   its path's end, ``batch_runs`` times on every core;
-* ``batch_single_runs_per_s``, ``batch_speedup``, ``batch_serial_share``: the
-  same batch on one thread, the all-thread throughput over it, and the share
+* ``batch_single_runs_per_s``, ``batch_speedup``, ``batch_serial_share``: 100
+  runs (at most ``batch_runs``) of the same scenario on one thread and on
+  every core, alternately, five times; the best one-thread throughput, the
+  best all-thread throughput over it, and the share
   ``s`` of a run that does not run in parallel, from Amdahl's law
   ``speedup = 1 / (s + (1 - s) / n)`` with ``n`` the threads
   (``s = (n / speedup - 1) / (n - 1)``; 0 when the batch scales perfectly,
@@ -262,12 +264,18 @@ def serial_share(speedup, threads):
     return (threads / speedup - 1.0) / (threads - 1.0)
 
 
-def _batch_section(runs, progress):
-    """``mss-remus100`` ``runs`` times on one thread, then on every core: throughputs, speedup, serial share."""
+def _batch_section(runs, progress, rounds=5):
+    """``mss-remus100`` ``runs`` times on every core (the throughput), then the speedup and serial share from
+    ``rounds`` rounds of ``min(runs, 100)`` runs on one thread and on every core, alternately (the best of
+    each: one batch of each was at the mercy of whatever else ran on the host at that moment)."""
     mss = scenario.builtin("mss-remus100")
-    single = batch.simulate_batch(mss, runs, seed=0, threads=1).summary()
     summary = batch.simulate_batch(mss, runs, seed=0, progress=progress).summary()
-    speedup = summary["runs_per_s"] / single["runs_per_s"]
+    round_runs = min(int(runs), 100)
+    single, every = [], []
+    for _ in range(rounds):
+        single.append(batch.simulate_batch(mss, round_runs, seed=0, threads=1).summary()["runs_per_s"])
+        every.append(batch.simulate_batch(mss, round_runs, seed=0).summary()["runs_per_s"])
+    speedup = max(every) / max(single)
     return dict(
         batch_scenario=mss.name,
         batch_runs=summary["runs"],
@@ -275,7 +283,7 @@ def _batch_section(runs, progress):
         batch_wall_s=summary["wall_s"],
         batch_runs_per_s=summary["runs_per_s"],
         batch_status_counts=summary["status_counts"],
-        batch_single_runs_per_s=single["runs_per_s"],
+        batch_single_runs_per_s=max(single),
         batch_speedup=speedup,
         batch_serial_share=serial_share(speedup, summary["threads"]),
     )

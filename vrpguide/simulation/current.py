@@ -25,6 +25,7 @@ for degrees given by mistake; a TOML scenario takes ``direction_deg``).
 
 import copy
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -35,6 +36,14 @@ BLOCK = 1024  # samples per vectorized block of the first-order recursions
 
 
 MEMORYLESS = 1e-200  # a recursion factor below this is taken as 0: factor y[k-1] is below 1e-200 of y
+
+
+@functools.lru_cache(maxsize=256)
+def _powers(factor, count):
+    """``factor ** np.arange(1, count + 1)``, read-only (the same array for every recursion of this factor)."""
+    powers = factor ** np.arange(1, count + 1)
+    powers.flags.writeable = False
+    return powers
 
 
 def recursion_block(factor):
@@ -69,7 +78,7 @@ class FirstOrderRecursion:
         self.factor = factor
         self.previous = float(initial)  # y at the end of the last complete block
         self.block = recursion_block(factor) if factor > 0.0 else 1
-        self.powers = factor ** np.arange(1, self.block + 1) if factor > 0.0 else None
+        self.powers = _powers(factor, self.block) if factor > 0.0 else None
         self.length = length
         self.position = 0  # samples fed
         self.offset = 0  # samples of the current block already fed
@@ -105,7 +114,7 @@ class FirstOrderRecursion:
         """``factor^(1..)`` of the series' last block, shorter than the others (``length`` known, not a multiple
         of the block)."""
         begin = self.length - self.length % self.block
-        return self.factor ** np.arange(1, self.length - begin + 1)
+        return _powers(self.factor, self.length - begin)
 
     def _partial(self, inputs, out):
         """Part of one block, from ``offset``: the cumulative sum goes on from ``carry``."""

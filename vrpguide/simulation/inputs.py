@@ -21,8 +21,6 @@ each other's inputs; without it (no compiler, or a current model it does not
 know) every piece is drawn and computed as NumPy arrays, with no loop per step.
 """
 
-import copy
-
 import numpy as np
 
 from vrpguide.loop import closed_loop
@@ -51,7 +49,8 @@ class InputStream:
     float64 array or view); the pieces joined are :func:`exogenous_inputs`, bit
     for bit.  ``pieces=False`` draws every source in the whole-run order from
     one generator per stream (no copies advanced): then a single ``fill`` of all
-    ``steps`` rows is the only one allowed.  The rows are drawn by the compiled
+    ``steps`` rows is the only one allowed; ``finite`` says whether the rows of
+    the last fill are all finite.  The rows are drawn by the compiled
     kernel (:mod:`~vrpguide.simulation.inputs_kernel`, the GIL released, the
     same values) where it is available and knows the current model.
     """
@@ -77,7 +76,8 @@ class InputStream:
 
         self.steps, self.pieces, self.done = steps, pieces, 0
         layout = closed_loop.INPUT_LAYOUT
-        noise_stream, current_stream = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+        streams = np.random.SeedSequence(seed).spawn(2)  # of the noise, of the current
+        noise_stream, current_stream = (np.random.default_rng(s) for s in streams)
         self.noise = []  # (columns, standard deviation, generator at its first draw) of each drawn field
         self.silent = []  # the columns of the noise-free fields (zero)
         self.current_columns = layout.slice("current")
@@ -85,8 +85,9 @@ class InputStream:
         drawn = 0
         for field, std in zip(NOISE_FIELDS, noise):
             if std > 0:  # no draws for noise-free fields: the current stream is independent anyway
-                if compiled:  # a copy whose first draws the kernel drops
-                    self.noise.append((layout.slice(field), std, copy.deepcopy(noise_stream), drawn))
+                if compiled:  # the stream from its start again, whose first draws the kernel drops
+                    generator = np.random.default_rng(streams[0]) if drawn else noise_stream
+                    self.noise.append((layout.slice(field), std, generator, drawn))
                 else:
                     generator = current.skipped(noise_stream, drawn) if pieces and drawn else noise_stream
                     self.noise.append((layout.slice(field), std, generator))
@@ -95,14 +96,16 @@ class InputStream:
                 self.silent.append(layout.slice(field))
         if compiled:
             handle, draws = kernel
+            generators = (current_stream, np.random.default_rng(streams[1]))
             self.current = inputs_kernel.CompiledStream(
-                handle, draws, steps, self.noise, self.silent, self.current_columns, model, step, current_stream
+                handle, draws, steps, self.noise, self.silent, self.current_columns, model, step, generators
             )
         elif pieces and getattr(model, "stream", None) is not None:
             self.current = model.stream(steps, step, current_stream)
         else:
             self.current = _WholeSeries(model, steps, step, current_stream)
         self.compiled = compiled
+        self.finite = True  # the rows of the last fill are all finite
 
     def fill(self, out):
         """Write the next ``out.shape[0]`` rows of inputs into ``out``."""
@@ -119,7 +122,7 @@ class InputStream:
             raise ValueError("an InputStream with pieces=False fills all of its steps at once")
         if self.compiled:
             target = out if inputs_kernel.fillable(out) else np.empty(out.shape)
-            self.current.fill(target)
+            self.finite = self.current.fill(target) == 0
             if target is not out:
                 out[:] = target
             self.done += count
@@ -132,6 +135,7 @@ class InputStream:
             for columns, std, generator in self.noise:
                 rows[:, columns] = generator.normal(0.0, std, (rows.shape[0], 3))
             self.current.fill(rows[:, self.current_columns])
+        self.finite = bool(np.isfinite(out).all())
         self.done += count
         return out
 

@@ -28,7 +28,6 @@ used; it returns None where no compiler works, where NumPy does not export its
 draws, or where the check fails: the inputs are then drawn in NumPy.
 """
 
-import copy
 import ctypes
 import functools
 import math
@@ -47,6 +46,7 @@ KINDS = {
 
 SOURCE = r"""/* vrpguide inputs kernel: the measurement noise and the current of a run (vrpguide.simulation.inputs).
  * Generated from vrpguide/simulation/inputs_kernel.py; the normal draws are NumPy's own functions. */
+#include <math.h>
 #include <stddef.h>
 
 #if defined(__GNUC__)
@@ -151,8 +151,10 @@ static void fill_current(stream *s, i64 step, double *out) {
   }
 }
 
-/* The next `rows` rows of the run's inputs into out (row stride `stride` doubles). */
-EXPORT void vrpguide_inputs_fill(stream *s, double *out, i64 rows, i64 stride) {
+/* The next `rows` rows of the run's inputs into out (row stride `stride` doubles); returns how many of the
+ * values written are not finite (0: all finite). */
+EXPORT i64 vrpguide_inputs_fill(stream *s, double *out, i64 rows, i64 stride) {
+  i64 bad = 0;
   for (i64 f = 0; f < s->noise_fields; f++) drop_skipped(s, &s->noise[f]);
   if (s->current_kind != 0) {
     drop_skipped(s, &s->current[0]);
@@ -165,8 +167,10 @@ EXPORT void vrpguide_inputs_fill(stream *s, double *out, i64 rows, i64 stride) {
     for (i64 f = 0; f < s->noise_fields; f++)
       for (int j = 0; j < 3; j++) row[s->noise_column[f] + j] = s->normal(s->noise[f].bitgen, 0.0, s->noise_std[f]);
     fill_current(s, s->done + r, row + s->current_column);
+    for (int j = 0; j < 9; j++) bad += !isfinite(row[j]);
   }
   s->done += rows;
+  return bad;
 }
 """
 
@@ -222,7 +226,7 @@ class CompiledStream:
     the kernel uses them (a stream in the kernel cannot be copied).
     """
 
-    def __init__(self, handle, draws, steps, noise, silent, current_columns, model, step, current_generator):
+    def __init__(self, handle, draws, steps, noise, silent, current_columns, model, step, current_generators):
         self.handle = handle
         state = self.state = _Stream()
         state.normal, state.standard_normal = draws
@@ -239,8 +243,8 @@ class CompiledStream:
         if kind == CONSTANT:
             state.row[:] = (model.speed, model.direction, model.vertical)
         else:
-            state.current[0] = self._source(current_generator, 0)
-            state.current[1] = self._source(copy.deepcopy(current_generator), steps)
+            state.current[0] = self._source(current_generators[0], 0)
+            state.current[1] = self._source(current_generators[1], steps)  # the same stream, from its start
         if kind == GAUSS_MARKOV:
             factor = math.exp(-step / model.time_constant)
             gain = math.sqrt(1 - factor**2)
@@ -280,8 +284,10 @@ class CompiledStream:
                 target.last_powers = last.ctypes.data
 
     def fill(self, out):
-        """Write the next ``out.shape[0]`` rows into ``out`` (float64, unit column stride, whole-element rows)."""
-        self.handle.vrpguide_inputs_fill(ctypes.byref(self.state), out.ctypes.data, out.shape[0], out.strides[0] // 8)
+        """Write the next ``out.shape[0]`` rows into ``out`` (float64, unit column stride, whole-element rows);
+        returns how many of the values written are not finite."""
+        state, rows = ctypes.byref(self.state), out.shape[0]
+        return self.handle.vrpguide_inputs_fill(state, out.ctypes.data, rows, out.strides[0] // 8)
 
 
 def fillable(out):
@@ -314,7 +320,7 @@ def _kernel():
     if library is None:
         return None
     handle = library._cdll
-    handle.vrpguide_inputs_fill.restype = None
+    handle.vrpguide_inputs_fill.restype = _I64
     handle.vrpguide_inputs_fill.argtypes = FILL_ARGUMENTS
     handle.keep_alive = library
     return (handle, draws) if _agrees_with_numpy(handle, draws) else None

@@ -233,7 +233,7 @@ def _run_chunk(runner, rows, start, stop, stream, x, p, plant, waypoints, keep_g
     whose views live only during the call.
     """
     inputs = stream.fill(rows["inputs"].rows(start, stop))
-    if not np.isfinite(inputs).all():
+    if not stream.finite:
         check_inputs(inputs, stop - start, first_step=stream.done - (stop - start))
     return runner.run(
         x,
