@@ -35,6 +35,7 @@ import threading
 
 import numpy as np
 
+from vrpguide.loop import closed_loop
 from vrpguide.simulation import current
 
 CONSTANT, GAUSS_MARKOV, MSS_PROFILE = 0, 1, 2  # the current models the kernel knows
@@ -92,7 +93,7 @@ typedef struct {
   source current[2];
   recursion gauss_markov[2];
   profile_part part[2];
-  i64 done;
+  i64 width, done; /* entries of a row; rows written */
 } stream;
 
 static void drop_skipped(const stream *s, source *from) {
@@ -167,7 +168,7 @@ EXPORT i64 vrpguide_inputs_fill(stream *s, double *out, i64 rows, i64 stride) {
     for (i64 f = 0; f < s->noise_fields; f++)
       for (int j = 0; j < 3; j++) row[s->noise_column[f] + j] = s->normal(s->noise[f].bitgen, 0.0, s->noise_std[f]);
     fill_current(s, s->done + r, row + s->current_column);
-    for (int j = 0; j < 9; j++) bad += !isfinite(row[j]);
+    for (i64 j = 0; j < s->width; j++) bad += !isfinite(row[j]);
   }
   s->done += rows;
   return bad;
@@ -201,7 +202,7 @@ class _Stream(ctypes.Structure):
         ("current_column", _I64), ("current_kind", _I64),
         ("row", _DOUBLE * 3), ("scale", _DOUBLE * 2), ("current", _Source * 2),
         ("gauss_markov", _Recursion * 2), ("part", _ProfilePart * 2),
-        ("done", _I64),
+        ("width", _I64), ("done", _I64),
     ]  # fmt: skip
 
 
@@ -211,9 +212,8 @@ def _numpy_draws():
 
     try:
         library = ctypes.CDLL(generator_module.__file__)
-        return ctypes.cast(library.random_normal, _POINTER).value, ctypes.cast(
-            library.random_standard_normal, _POINTER
-        ).value
+        names = ("random_normal", "random_standard_normal")
+        return tuple(ctypes.cast(getattr(library, name), _POINTER).value for name in names)
     except (OSError, AttributeError):
         return None
 
@@ -230,6 +230,7 @@ class CompiledStream:
         self.handle = handle
         state = self.state = _Stream()
         state.normal, state.standard_normal = draws
+        state.width = closed_loop.INPUT_LAYOUT.size
         self.keep = []  # the generators and the powers whose addresses the state holds
         state.noise_fields = len(noise)
         for k, (columns, std, generator, skip) in enumerate(noise):
@@ -257,12 +258,8 @@ class CompiledStream:
             parts = current.mss_profile_parts(model, step, steps)
             for k, part in enumerate(parts):
                 target = state.part[k]
-                target.initial, target.constant, target.last, target.first = (
-                    part.initial,
-                    part.constant,
-                    part.last,
-                    part.first,
-                )
+                for name in ("initial", "constant", "last", "first"):
+                    setattr(target, name, getattr(part, name))
                 self._recursion(target.rec, current.FirstOrderRecursion(part.a, part.last, steps - part.first))
 
     def _source(self, generator, skip):
