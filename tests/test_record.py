@@ -381,7 +381,7 @@ def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
         raise compiled.BuildError("no build in this test")
 
     monkeypatch.setattr(compiled, "build", slow_build)
-    metrics_kernel._kernel.cache_clear()
+    run_kernels._configured.cache_clear()
     run_kernels._library.cache_clear()
     try:
         threads = [threading.Thread(target=metrics_kernel.kernel) for _ in range(4)]
@@ -391,7 +391,7 @@ def test_the_metrics_kernel_is_built_once_when_threads_ask_at_once(monkeypatch):
             thread.join()
         assert len(builds) == 1 and metrics_kernel.kernel() is None
     finally:
-        metrics_kernel._kernel.cache_clear()  # the next caller builds (or finds) the real kernel
+        run_kernels._configured.cache_clear()  # the next caller builds (or finds) the real kernel
         run_kernels._library.cache_clear()
 
 

@@ -12,13 +12,26 @@ flags.
 import functools
 import threading
 
-_LOCK = threading.Lock()  # one build, however many threads of a batch ask at once
+_LOCK = threading.Lock()  # one build and one set-up of each kernel, however many threads of a batch ask at once
 
 
 def library():
     """The loaded :class:`~vrpguide.native.compiled.Library` of the kernels, or None where none can be built."""
     with _LOCK:
         return _library()
+
+
+def configured(configure):
+    """``configure(library)`` (a kernel's set-up of its functions on :func:`library`), made once per process
+    under the build's lock; None where the library cannot be built."""
+    with _LOCK:
+        return _configured(configure)
+
+
+@functools.cache
+def _configured(configure):
+    loaded = _library()
+    return None if loaded is None else configure(loaded)
 
 
 @functools.cache

@@ -29,9 +29,7 @@ draws, or where the check fails: the inputs are then drawn in NumPy.
 """
 
 import ctypes
-import functools
 import math
-import threading
 
 import numpy as np
 
@@ -299,22 +297,19 @@ def fillable(out):
 
 
 FILL_ARGUMENTS = [_POINTER, _POINTER, _I64, _I64]  # vrpguide_inputs_fill(stream, out, rows, row stride)
-_KERNEL_LOCK = threading.Lock()  # one build, however many threads of a batch ask at once
 
 
 def kernel():
     """``(handle, draws)`` of the loaded, checked kernel, or None (the inputs are then drawn in NumPy)."""
-    with _KERNEL_LOCK:
-        return _kernel()
-
-
-@functools.cache
-def _kernel():
     from vrpguide.native import run_kernels
 
+    return run_kernels.configured(_configure)
+
+
+def _configure(library):
+    """The kernel's functions on ``library``, checked against NumPy: ``(handle, draws)``, or None."""
     draws = _numpy_draws()
-    library = run_kernels.library() if draws is not None else None
-    if library is None:
+    if draws is None:
         return None
     handle = library._cdll
     handle.vrpguide_inputs_fill.restype = _I64

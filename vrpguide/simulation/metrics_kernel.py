@@ -22,7 +22,6 @@ same values in NumPy.
 """
 
 import ctypes
-import functools
 import math
 import threading
 
@@ -387,24 +386,17 @@ EXPORT int vrpguide_metrics_feed(const double* settings, const void* const* colu
 )
 
 
-_KERNEL_LOCK = threading.Lock()  # one set-up, however many threads of a batch ask at once
-
-
 def kernel():
     """The loaded kernel (``ctypes.CDLL``), or None where no compiler can build it (quietly: the NumPy code of
     :func:`vrpguide.simulation.metrics.reference_metrics` gives the same values).  Part of the library of
     :mod:`vrpguide.native.run_kernels`."""
-    with _KERNEL_LOCK:
-        return _kernel()
-
-
-@functools.cache
-def _kernel():
     from vrpguide.native import run_kernels
 
-    library = run_kernels.library()
-    if library is None:
-        return None
+    return run_kernels.configured(_configure)
+
+
+def _configure(library):
+    """The kernel's functions on ``library``: its handle."""
     handle = library._cdll
     handle.vrpguide_metrics_ranges.restype = ctypes.c_longlong
     handle.vrpguide_metrics_ranges.argtypes = [ctypes.c_void_p, ctypes.c_longlong, ctypes.c_longlong]
