@@ -77,17 +77,16 @@ def _best(measure, repeats):
 def _driver_us_per_step(runner, case, steps, repeats=3, clock=time.perf_counter):
     workspace = simulate.Workspace(runner, steps)
     inputs = simulate.exogenous_inputs(case, 0, steps)
-    p = case.parameter_vector()
+    arguments = case.run_arguments
 
     def measure():
-        x = case.initial_state()
         start = clock()
         chunk = runner.run(
-            x,
+            arguments.initial_state,
             inputs,
-            p,
-            case.plant_vector(),
-            np.ascontiguousarray(case.path.waypoints),
+            arguments.parameters,
+            arguments.plant,
+            arguments.mission,
             case.path.finish == "continue",
             0,
             workspace.states,
@@ -227,18 +226,13 @@ def _thread_speedup(runner, case, steps=20_000, loops=10, rounds=3):
     """The time loop alone on every core (``loops`` runs of ``steps`` periods per thread) over one thread."""
     threads = os.cpu_count() or 1
     inputs = simulate.exogenous_inputs(case, 0, steps)
-    arguments = (
-        case.parameter_vector(),
-        case.plant_vector(),
-        np.ascontiguousarray(case.path.waypoints),
-        case.path.finish == "continue",
-        0,
-    )
+    fixed = case.run_arguments
+    arguments = (fixed.parameters, fixed.plant, fixed.mission, case.path.finish == "continue", 0)
 
     def work():
         workspace = simulate.Workspace(runner, steps)
         for _ in range(loops):
-            runner.run(case.initial_state(), inputs, *arguments, workspace.states, workspace.log, workspace.legs,
+            runner.run(fixed.initial_state, inputs, *arguments, workspace.states, workspace.log, workspace.legs,
                        workspace.buffers)  # fmt: skip
 
     def wall(count):

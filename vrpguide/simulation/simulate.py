@@ -157,12 +157,11 @@ def run_periods(scenario, seed, workspace, progress=None, inputs=None, p=None):
     """Run ``scenario`` into ``workspace``; returns ``(steps, status, bad_index, final state, inputs, final leg)``."""
     inputs = exogenous_inputs(scenario, seed) if inputs is None else np.ascontiguousarray(inputs, dtype=float)
     check_inputs(inputs, workspace.log.shape[0])
-    p = scenario.parameter_vector() if p is None else p
-    plant = scenario.plant_vector()
-    route = scenario.path
-    waypoints = mission_rows(scenario)
-    keep_going = route.finish == "continue"
-    x, leg = scenario.initial_state(), 0
+    arguments = scenario.run_arguments
+    p = arguments.parameters if p is None else p
+    plant, waypoints = arguments.plant, arguments.mission
+    keep_going = scenario.path.finish == "continue"
+    x, leg = arguments.initial_state, 0
     total, status, bad = 0, statuses.RUNNING, -1
     steps = inputs.shape[0]
     while total < steps and status == statuses.RUNNING:
