@@ -122,6 +122,17 @@ def _prefer_huge_pages(memory):
             pass
 
 
+def _grown(memory, size):
+    """True once ``memory`` is remapped to ``size`` bytes in place (``mremap``: no data moves); False where
+    that is refused (a view still holds it, or no ``mremap``), the mapping unchanged."""
+    try:
+        memory.resize(size)
+    except (BufferError, OSError, SystemError, TypeError, ValueError):
+        return False
+    _prefer_huge_pages(memory)
+    return True
+
+
 class Rows:
     """Rows of ``width`` entries of ``dtype`` (``width=None``: single entries, a 1-D array), grown on demand.
 
@@ -152,26 +163,17 @@ class Rows:
     def _resize(self, rows):
         size = max(rows * self.row_bytes, 1)
         if self._map is None:
-            self._map = SPARES.take(size, self.row_bytes)
-            if self._map is not None and len(self._map) < size:
-                try:
-                    self._map.resize(size)  # a shorter spare grown: its written pages stay
-                    _prefer_huge_pages(self._map)
-                except (BufferError, OSError, SystemError, TypeError, ValueError):
-                    self._map.close()
-                    self._map = None
-            if self._map is None:
-                self._map = _mapping(size)
+            spare = SPARES.take(size, self.row_bytes)
+            if spare is not None and len(spare) < size and not _grown(spare, size):  # its written pages stay
+                spare.close()
+                spare = None
+            self._map = spare if spare is not None else _mapping(size)
             rows = max(rows, len(self._map) // self.row_bytes)  # a larger spare: all of it usable
-        else:
-            try:
-                self._map.resize(size)  # mremap: no data moves
-                _prefer_huge_pages(self._map)
-            except (BufferError, OSError, SystemError, TypeError, ValueError):
-                # A view still holds the memory, or mappings cannot be remapped here: copy into a new one.
-                old, kept = self._map, min(len(self._map), size)
-                self._map = _mapping(size)
-                self._map[:kept] = old[:kept]
+        elif not _grown(self._map, size):
+            # A view still holds the memory, or mappings cannot be remapped here: copy into a new one.
+            old, kept = self._map, min(len(self._map), size)
+            self._map = _mapping(size)
+            self._map[:kept] = old[:kept]
         self.capacity = rows
 
     def _view(self, start, stop):
